@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because PCL's VTK config needs it.
+project(lidarbench VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+include(cmake/Dependencies.cmake)
+include(cmake/ProjectOptions.cmake)
+
+# One static library per folder, linked one way:
+#   core <- sim <- sensors ; core <- detectors ; core <- eval ; all <- scenarios <- apps
+lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
+lb_add_library(lb_sim sim lb_core embree lb::geographiclib lb::libsumo)
+target_compile_definitions(lb_sim PRIVATE
+  LB_NETCONVERT="${NETCONVERT_EXECUTABLE}" LB_SUMO="${SUMO_EXECUTABLE}")
+lb_add_library(lb_sensors sensors lb_sim lb::pcl lb::geographiclib)
+lb_add_library(lb_detectors detectors lb_core lb::pcl lb::opencv)
+lb_add_library(lb_eval eval lb_core)
+lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
+target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
+add_executable(lidarbench ${app_srcs})
+target_link_libraries(lidarbench PRIVATE lb_scenarios CLI11::CLI11 lb_warnings)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+option(LB_BUILD_BENCH "Build the Google Benchmark suites under bench/" ON)
+if(LB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+#pragma once
+// Each subcommand family registers itself on the root CLI11 app (explicitly, from main.cpp).
+#include <CLI/CLI.hpp>
+
+namespace lb::app {
+
+void add_track_commands(CLI::App& root);  // track info | track export
+void add_world_commands(CLI::App& root);  // world export
+void add_run_command(CLI::App& root);     // run [SCENARIO]
+void add_lidar_commands(CLI::App& root);  // lidar frame | pcap to-pcd
+
+}  // namespace lb::app

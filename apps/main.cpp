@@ -1,0 +1,38 @@
+// lidarbench: the command-line entry point. Errors reach the user as one line; exit code 2 for
+// usage and configuration errors, 1 for failures at run time.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <lb/core/error.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App root{"lidarbench: a simulated test bench for LiDAR obstacle detectors at Monza"};
+  root.require_subcommand(1);
+  root.set_version_flag("--version", "lidarbench 0.1.0");
+  lb::app::add_run_command(root);
+  lb::app::add_track_commands(root);
+  lb::app::add_world_commands(root);
+  lb::app::add_lidar_commands(root);
+  spdlog::set_pattern("%^%l%$: %v");
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return root.exit(e);
+  } catch (const CLI::ParseError& e) {
+    root.exit(e);
+    return 2;
+  } catch (const lb::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

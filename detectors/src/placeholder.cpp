@@ -1,0 +1,2 @@
+// Placeholder translation unit until the detectors library has sources.
+namespace lb {}

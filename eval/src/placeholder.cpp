@@ -1,0 +1,2 @@
+// Placeholder translation unit until the eval library has sources.
+namespace lb {}

@@ -1,0 +1,81 @@
+#pragma once
+// The one way YAML files are read: every loader (track, sensor, scenario, study) walks its
+// nodes through Fields, which reports a bad value as "file:line: field 'a.b': why" (exit 2)
+// and rejects keys it was not asked for. yaml-cpp stays inside scenarios/.
+#include <yaml-cpp/yaml.h>
+
+#include <lb/core/error.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace lb {
+
+// Loads a YAML file; a missing file or a syntax error becomes a ConfigError with its line.
+YAML::Node load_yaml_file(const std::string& path);
+
+class Fields {
+ public:
+  // `node` must be a map (else ConfigError); `path` is the dotted name of the node ("" at root).
+  Fields(const YAML::Node& node, std::string file, std::string path = "");
+
+  bool has(const std::string& key) const;
+  // Reads key into out when present (else leaves the default); a wrong type is a ConfigError.
+  template <class T>
+  Fields& opt(const std::string& key, T& out);
+  template <class T>
+  Fields& req(const std::string& key, T& out);
+  // Checks a number read earlier: lo <= v <= hi (inclusive), else ConfigError on `key`.
+  void check_range(const std::string& key, double v, double lo, double hi) const;
+  void check_positive(const std::string& key, double v) const;
+
+  Fields child(const std::string& key) const;  // the map under key (must exist)
+  YAML::Node node(const std::string& key) const;
+  // Throws for any key that no opt/req/child/node call asked for.
+  void finish() const;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const;
+  int line_of(const std::string& key) const;  // 1-based, 0 when unknown
+  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& file() const { return file_; }
+
+ private:
+  template <class T>
+  T convert(const std::string& key, const YAML::Node& n) const;
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  mutable std::set<std::string> used_;
+};
+
+// Line (1-based) of a node, 0 when unknown.
+int yaml_line(const YAML::Node& n);
+
+template <class T>
+T Fields::convert(const std::string& key, const YAML::Node& n) const {
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(key, "wrong type");
+  }
+}
+
+template <class T>
+Fields& Fields::opt(const std::string& key, T& out) {
+  used_.insert(key);
+  const YAML::Node n = node_[key];
+  if (n && !n.IsNull()) out = convert<T>(key, n);
+  return *this;
+}
+
+template <class T>
+Fields& Fields::req(const std::string& key, T& out) {
+  used_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n || n.IsNull()) fail(key, "missing");
+  out = convert<T>(key, n);
+  return *this;
+}
+
+}  // namespace lb

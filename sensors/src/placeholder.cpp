@@ -1,0 +1,2 @@
+// Placeholder translation unit until the sensors library has sources.
+namespace lb {}

@@ -1,0 +1,92 @@
+#pragma once
+// The Embree scene: the static world committed once, each vehicle an instance whose transform
+// (two time steps: sweep start and end, for motion during a LiDAR sweep) is updated per frame
+// by committing the top-level scene only.
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <lb/core/types.hpp>
+#include <lb/sim/mesh.hpp>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace lb {
+
+// RAII owner of an RTCDevice with an error callback that logs Embree's errors.
+class EmbreeDevice {
+ public:
+  EmbreeDevice();
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+  RTCDevice get() const { return device_; }
+
+ private:
+  RTCDevice device_;
+};
+
+// What a ray hit: the actor (0 = static world) and the surface material.
+struct HitLabel {
+  std::uint32_t actor_id = 0;
+  Material material = Material::kUnknown;
+};
+
+struct RayHit {
+  double range_m = 0.0;
+  Eigen::Vector3d normal_world = Eigen::Vector3d::UnitZ();  // unit, facing the ray origin
+  HitLabel label;
+};
+
+class EmbreeScene {
+ public:
+  // Builds and commits the static world once.
+  EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMesh& world);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Adds a vehicle (mesh in its vehicle frame) as an instance; placed at the origin until moved.
+  void add_actor(std::uint32_t actor_id, const TriangleMesh& mesh_vehicle);
+  // Sets the instance transform at ray time 0 (start) and 1 (end); see commit().
+  void set_actor_motion(std::uint32_t actor_id, const Pose& T_world_vehicle_t0,
+                        const Pose& T_world_vehicle_t1);
+  void set_actor_pose(std::uint32_t actor_id, const Pose& T_world_vehicle) {
+    set_actor_motion(actor_id, T_world_vehicle, T_world_vehicle);
+  }
+  // Commits the top-level scene (the world's geometry is not rebuilt).
+  void commit();
+
+  // One ray, for tools and tests; `time` in [0, 1] across the motion interval.
+  std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir_unit,
+                             double max_range_m, float time = 0.0f) const;
+
+  // Labels a hit from Embree's ids (instID is RTC_INVALID_GEOMETRY_ID for the world).
+  HitLabel label(unsigned geom_id, unsigned prim_id, unsigned inst_id) const;
+  // Embree reports Ng of instanced geometry in the instance's object space: this rotates it
+  // into the world at ray time `time` and normalises it.
+  Eigen::Vector3d normal_to_world(const Eigen::Vector3d& Ng, unsigned inst_id, float time) const;
+
+  RTCScene handle() const { return top_; }
+  bool has_actor(std::uint32_t actor_id) const;
+
+ private:
+  struct Actor {
+    std::uint32_t actor_id;
+    RTCScene child;
+    unsigned inst_geom_id;
+    std::vector<Material> materials;
+    Pose T_world_vehicle_t0 = Pose::Identity();
+    Pose T_world_vehicle_t1 = Pose::Identity();
+  };
+  const Actor* find_by_instance(unsigned inst_id) const;
+  Actor* find(std::uint32_t actor_id);
+
+  std::shared_ptr<EmbreeDevice> device_;
+  RTCScene top_ = nullptr;
+  unsigned world_geom_id_ = RTC_INVALID_GEOMETRY_ID;
+  std::vector<Material> world_materials_;
+  std::vector<Actor> actors_;
+};
+
+}  // namespace lb

@@ -7,6 +7,6 @@ namespace lb::app {
 void add_track_commands(CLI::App& root);  // track info | track export
 void add_world_commands(CLI::App& root);  // world export
 void add_run_command(CLI::App& root);     // run [SCENARIO]
-void add_lidar_commands(CLI::App& root);  // lidar frame | pcap to-pcd
+void add_pcap_commands(CLI::App& root);   // pcap to-pcd
 
 }  // namespace lb::app

@@ -79,6 +79,20 @@ struct Obstacle {
   std::vector<std::uint32_t> point_indices;                // into LidarFrame::points
 };
 
+// The exact state of one actor (vehicle, pedestrian) at one instant, from the simulation.
+struct ActorState {
+  std::uint32_t actor_id = 0;  // 1.. (0 is the static world)
+  std::string name;            // e.g. "ego", "van"
+  ObjectClass cls = ObjectClass::kUnknown;
+  Pose T_world_vehicle = Pose::Identity();  // footprint centre on the ground, x forward
+  double length_m = 0.0;
+  double width_m = 0.0;
+  double height_m = 0.0;
+  double speed_mps = 0.0;
+  int lane = 0;      // 0 = rightmost
+  double s_m = 0.0;  // arc length along the track
+};
+
 struct DetectionResult {
   std::vector<Obstacle> obstacles;
   std::vector<StageTiming> timings;

@@ -1,0 +1,43 @@
+#pragma once
+// The interface every detector implements, and the name -> factory registry (explicit
+// registration: register_builtin_detectors() adds the built-in ones).
+#include <functional>
+#include <lb/core/types.hpp>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lb {
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+  // Detects obstacles in one frame (points in the sensor frame, plus the mounting).
+  // Stateful detectors (trackers) carry state from frame to frame; reset() clears it.
+  virtual DetectionResult detect(const LidarFrame& frame) = 0;
+  virtual void reset() {}
+  virtual std::string name() const = 0;
+};
+
+// Detector parameters arrive as a flat string map (key -> YAML scalar text) so the registry
+// stays independent of any file format; each factory validates its own keys and throws
+// std::invalid_argument("key: why") for a bad one.
+using DetectorParams = std::map<std::string, std::string>;
+using DetectorFactory = std::function<std::unique_ptr<Detector>(const DetectorParams&)>;
+
+class DetectorRegistry {
+ public:
+  void add(const std::string& name, DetectorFactory factory);
+  bool has(const std::string& name) const;
+  std::unique_ptr<Detector> create(const std::string& name, const DetectorParams& params) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::map<std::string, DetectorFactory> factories_;
+};
+
+// The registry with every built-in detector registered.
+DetectorRegistry& detector_registry();
+
+}  // namespace lb

@@ -1,2 +1,0 @@
-// Placeholder translation unit until the detectors library has sources.
-namespace lb {}

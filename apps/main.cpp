@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <lb/core/error.hpp>
 
+#include "cmd_report.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   lb::app::add_track_commands(root);
   lb::app::add_world_commands(root);
   lb::app::add_pcap_commands(root);
+  lb::app::add_report_commands(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {
     root.parse(argc, argv);

@@ -1,7 +1,9 @@
 # Compiler settings for the project's own targets (third-party headers are SYSTEM includes).
 add_library(lb_warnings INTERFACE)
 target_compile_options(lb_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
-  -Wno-deprecated-declarations)
+  -Wno-deprecated-declarations
+  # GCC 12 reports false positives inside nlohmann::json and Eigen at -O2/-O3.
+  -Wno-maybe-uninitialized)
 option(LB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(LB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -16,16 +16,15 @@ void error_callback(void*, RTCError code, const char* message) {
 unsigned attach_mesh(RTCDevice device, RTCScene scene, const TriangleMesh& mesh) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-      mesh.vertices.size()));
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     v[3 * i + 0] = mesh.vertices[i].x();
     v[3 * i + 1] = mesh.vertices[i].y();
     v[3 * i + 2] = mesh.vertices[i].z();
   }
-  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-      mesh.triangles.size()));
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                           RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                           mesh.triangles.size()));
   for (size_t i = 0; i < mesh.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) t[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
   rtcCommitGeometry(geom);
@@ -52,20 +51,40 @@ EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
 EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMesh& world)
     : device_(std::move(device)), world_materials_(world.materials) {
   top_ = rtcNewScene(device_->get());
-  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
+  // ROBUST: watertight triangle tests, so a ray through a shared edge (the diagonal of a road
+  // quad, below the sensor at every segment) cannot slip between the two triangles.
+  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);  // only a few instances change
-  if (!world.empty()) world_geom_id_ = attach_mesh(device_->get(), top_, world);
+  if (!world.empty()) {
+    // The world is its own scene, built once at high quality and instanced with the identity:
+    // a top-level commit then rebuilds a BVH over a handful of instances, not the world.
+    world_ = rtcNewScene(device_->get());
+    rtcSetSceneFlags(world_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(world_, RTC_BUILD_QUALITY_HIGH);
+    world_geom_id_ = attach_mesh(device_->get(), world_, world);
+    rtcCommitScene(world_);
+    RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(inst, world_);
+    float xfm[12];
+    to_embree(Pose::Identity(), xfm);
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+    rtcCommitGeometry(inst);
+    world_inst_id_ = rtcAttachGeometry(top_, inst);
+    rtcReleaseGeometry(inst);
+  }
   rtcCommitScene(top_);
 }
 
 EmbreeScene::~EmbreeScene() {
   for (auto& a : actors_) rtcReleaseScene(a.child);
   rtcReleaseScene(top_);
+  if (world_) rtcReleaseScene(world_);
 }
 
 void EmbreeScene::add_actor(std::uint32_t actor_id, const TriangleMesh& mesh_vehicle) {
   if (has_actor(actor_id)) throw RuntimeError("embree: actor added twice");
   Actor a{actor_id, rtcNewScene(device_->get()), RTC_INVALID_GEOMETRY_ID, mesh_vehicle.materials};
+  rtcSetSceneFlags(a.child, RTC_SCENE_FLAG_ROBUST);
   if (!mesh_vehicle.empty()) attach_mesh(device_->get(), a.child, mesh_vehicle);
   rtcCommitScene(a.child);
   RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
@@ -113,7 +132,7 @@ const EmbreeScene::Actor* EmbreeScene::find_by_instance(unsigned inst_id) const 
 }
 
 HitLabel EmbreeScene::label(unsigned geom_id, unsigned prim_id, unsigned inst_id) const {
-  if (inst_id == RTC_INVALID_GEOMETRY_ID) {
+  if (inst_id == RTC_INVALID_GEOMETRY_ID || inst_id == world_inst_id_) {
     if (geom_id != world_geom_id_ || prim_id >= world_materials_.size()) return {};
     return {0, world_materials_[prim_id]};
   }

@@ -6,11 +6,21 @@ namespace lb {
 const MaterialInfo& material_info(Material m) {
   // Reflectivities at 903 nm: asphalt ~0.1, grass 0.3-0.5, paint 0.6-0.8 (DEVELOPERS.md, issue 2).
   static const std::array<MaterialInfo, static_cast<size_t>(Material::kCount)> table = {{
-      {"unknown", 0.2, false},     {"asphalt", 0.10, false},  {"paint", 0.70, false},
-      {"kerb", 0.55, false},       {"grass", 0.40, false},    {"gravel", 0.30, false},
-      {"concrete", 0.35, false},   {"metal", 0.50, false},    {"sign", 0.90, true},
-      {"vegetation", 0.45, false}, {"building", 0.30, false}, {"vehicle_body", 0.60, false},
-      {"vehicle_glass", 0.05, false}, {"tyre", 0.04, false},  {"plate", 0.90, true},
+      {"unknown", 0.2, false},
+      {"asphalt", 0.10, false},
+      {"paint", 0.70, false},
+      {"kerb", 0.55, false},
+      {"grass", 0.40, false},
+      {"gravel", 0.30, false},
+      {"concrete", 0.35, false},
+      {"metal", 0.50, false},
+      {"sign", 0.90, true},
+      {"vegetation", 0.45, false},
+      {"building", 0.30, false},
+      {"vehicle_body", 0.60, false},
+      {"vehicle_glass", 0.05, false},
+      {"tyre", 0.04, false},
+      {"plate", 0.90, true},
   }};
   const auto i = static_cast<size_t>(m);
   return table[i < table.size() ? i : 0];

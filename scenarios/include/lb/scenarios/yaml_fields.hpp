@@ -23,9 +23,9 @@ class Fields {
   bool has(const std::string& key) const;
   // Reads key into out when present (else leaves the default); a wrong type is a ConfigError.
   template <class T>
-  Fields& opt(const std::string& key, T& out);
+  const Fields& opt(const std::string& key, T& out) const;
   template <class T>
-  Fields& req(const std::string& key, T& out);
+  const Fields& req(const std::string& key, T& out) const;
   // Checks a number read earlier: lo <= v <= hi (inclusive), else ConfigError on `key`.
   void check_range(const std::string& key, double v, double lo, double hi) const;
   void check_positive(const std::string& key, double v) const;
@@ -37,7 +37,10 @@ class Fields {
 
   [[noreturn]] void fail(const std::string& key, const std::string& why) const;
   int line_of(const std::string& key) const;  // 1-based, 0 when unknown
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string field(const std::string& key) const {
+    if (key.empty()) return path_;
+    return path_.empty() ? key : path_ + "." + key;
+  }
   const std::string& file() const { return file_; }
 
  private:
@@ -62,7 +65,7 @@ T Fields::convert(const std::string& key, const YAML::Node& n) const {
 }
 
 template <class T>
-Fields& Fields::opt(const std::string& key, T& out) {
+const Fields& Fields::opt(const std::string& key, T& out) const {
   used_.insert(key);
   const YAML::Node n = node_[key];
   if (n && !n.IsNull()) out = convert<T>(key, n);
@@ -70,7 +73,7 @@ Fields& Fields::opt(const std::string& key, T& out) {
 }
 
 template <class T>
-Fields& Fields::req(const std::string& key, T& out) {
+const Fields& Fields::req(const std::string& key, T& out) const {
   used_.insert(key);
   const YAML::Node n = node_[key];
   if (!n || n.IsNull()) fail(key, "missing");

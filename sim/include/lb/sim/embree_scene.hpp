@@ -61,13 +61,16 @@ class EmbreeScene {
   std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir_unit,
                              double max_range_m, float time = 0.0f) const;
 
-  // Labels a hit from Embree's ids (instID is RTC_INVALID_GEOMETRY_ID for the world).
+  // Labels a hit from Embree's ids (instID[0]: the world is an identity instance of its own
+  // scene, so its hits carry world_instance_id(); RTC_INVALID_GEOMETRY_ID is also taken as
+  // the world).
   HitLabel label(unsigned geom_id, unsigned prim_id, unsigned inst_id) const;
   // Embree reports Ng of instanced geometry in the instance's object space: this rotates it
-  // into the world at ray time `time` and normalises it.
+  // into the world at ray time `time` and normalises it (the world instance: identity).
   Eigen::Vector3d normal_to_world(const Eigen::Vector3d& Ng, unsigned inst_id, float time) const;
 
   RTCScene handle() const { return top_; }
+  unsigned world_instance_id() const { return world_inst_id_; }
   bool has_actor(std::uint32_t actor_id) const;
 
  private:
@@ -84,7 +87,9 @@ class EmbreeScene {
 
   std::shared_ptr<EmbreeDevice> device_;
   RTCScene top_ = nullptr;
-  unsigned world_geom_id_ = RTC_INVALID_GEOMETRY_ID;
+  RTCScene world_ = nullptr;                          // the static world, committed once
+  unsigned world_inst_id_ = RTC_INVALID_GEOMETRY_ID;  // its instance in top_
+  unsigned world_geom_id_ = RTC_INVALID_GEOMETRY_ID;  // its mesh in world_
   std::vector<Material> world_materials_;
   std::vector<Actor> actors_;
 };

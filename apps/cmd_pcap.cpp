@@ -1,0 +1,58 @@
+// lidarbench pcap to-pcd: a VLP-16 capture (real or written by the bench) to one PCD per full
+// revolution.
+#include <cstdio>
+#include <filesystem>
+#include <lb/core/error.hpp>
+#include <lb/sensors/cloud_io.hpp>
+#include <lb/sensors/vlp16_pcap.hpp>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+
+namespace lb::app {
+namespace {
+
+struct ToPcdArgs {
+  std::string capture;
+  std::string out_dir;
+  bool include_partial = false;
+};
+
+void run_to_pcd(const ToPcdArgs& a) {
+  Vlp16ReadOptions options;
+  options.include_partial = a.include_partial;
+  const Vlp16Capture cap = read_vlp16_pcap(a.capture, options);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) throw RuntimeError("cannot create " + a.out_dir + ": " + ec.message());
+  for (const LidarFrame& f : cap.frames) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06llu.pcd", static_cast<unsigned long long>(f.index));
+    write_pcd(f, std::filesystem::path(a.out_dir) / name);
+  }
+  std::printf("%zu frames (%s return) from %zu data packets, %zu position packets -> %s\n",
+              cap.frames.size(), to_string(cap.return_mode), cap.data_packets, cap.position_packets,
+              a.out_dir.c_str());
+}
+
+}  // namespace
+
+void add_pcap_commands(CLI::App& root) {
+  CLI::App* pcap = root.add_subcommand("pcap", "VLP-16 packet captures (.pcap)");
+  pcap->require_subcommand(1);
+  auto args = std::make_shared<ToPcdArgs>();
+  CLI::App* to_pcd = pcap->add_subcommand(
+      "to-pcd",
+      "Decode a VLP-16 capture into one PCD per full revolution (x y z intensity ring "
+      "time; strongest, last or dual return)");
+  to_pcd->add_option("capture", args->capture, "the .pcap file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  to_pcd->add_option("--out", args->out_dir, "output folder (created; NNNNNN.pcd)")->required();
+  to_pcd->add_flag("--include-partial", args->include_partial,
+                   "also write the cut-off revolutions at the capture's start and end");
+  to_pcd->callback([args] { run_to_pcd(*args); });
+}
+
+}  // namespace lb::app

@@ -1,0 +1,42 @@
+// `lidarbench run [SCENARIO] [--out DIR]`: the default scenario (the paper's run) end to end.
+#include <cstdio>
+#include <lb/scenarios/runner.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace lb::app {
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;
+  bool quiet = false;
+};
+
+void run_command(const RunArgs& a) {
+  // The whole scenario is validated before anything is written.
+  const ScenarioConfig cfg = load_scenario_file(a.scenario.empty() ? default_scenario_path() : a.scenario);
+  RunOptions opt;
+  opt.out_dir = a.out;
+  opt.progress = !a.quiet;
+  const RunSummary s = run_scenario(cfg, opt);
+  std::printf("%s: %.1f s simulated in %.1f s wall, %d ticks, %d LiDAR frames, %d order swaps, "
+              "%zu collisions -> %s\n",
+              cfg.name.c_str(), s.sim_time_s, s.wall_s, s.ticks, s.lidar_frames, s.order_swaps,
+              s.collisions, s.out_dir.string().c_str());
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& root) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = root.add_subcommand("run", "Run a scenario end to end (default: the paper's run)");
+  cmd->add_option("scenario", args->scenario, "Scenario file (default: scenarios/monza_serraglio_parabolica.yaml)");
+  cmd->add_option("--out", args->out, "Run folder (default: out/<scenario name>/)");
+  cmd->add_flag("--quiet", args->quiet, "No progress line");
+  cmd->callback([args] { run_command(*args); });
+}
+
+}  // namespace lb::app

@@ -1,0 +1,78 @@
+// The LiDAR emulator's speed: one 10 Hz VLP-16 revolution on the generated Monza world
+// (lb::build_world_mesh) with box vans around, 16-wide packets against single rays, with and
+// without sensor motion during the sweep. Counter rays_per_s: rays cast per second, one core.
+#include <benchmark/benchmark.h>
+
+#include <lb/core/pose.hpp>
+#include <lb/scenarios/track_yaml.hpp>
+#include <lb/sensors/lidar_scanner.hpp>
+#include <lb/sim/world.hpp>
+#include <memory>
+
+namespace {
+
+struct Fixture {
+  std::shared_ptr<lb::EmbreeDevice> device = std::make_shared<lb::EmbreeDevice>();
+  lb::Track track = lb::load_track("monza");
+  std::unique_ptr<lb::EmbreeScene> scene;
+  lb::Pose T_start, T_end;
+
+  Fixture() {
+    scene = std::make_unique<lb::EmbreeScene>(device, lb::build_world_mesh(track));
+    lb::TriangleMesh van;
+    van.add_box({-2.5f, -1.0f, 0.0f}, {2.5f, 1.0f, 2.5f}, lb::Material::kVehicleBody);
+    const double s0 = 300.0;  // on the main straight
+    for (std::uint32_t i = 1; i <= 8; ++i) {
+      const lb::TrackSample a = track.at(s0 + 12.0 * i);
+      const Eigen::Vector2d p = track.point(a.s_m, i % 2 ? 2.0 : -2.0);
+      scene->add_actor(i, van);
+      const lb::Pose T0 = lb::planar_pose(p.x(), p.y(), 0.0, a.heading_rad);
+      lb::Pose T1 = T0;
+      T1.translation() += 2.5 * T0.linear().col(0);  // 25 m/s over the sweep
+      scene->set_actor_motion(i, T0, T1);
+    }
+    scene->commit();
+    const lb::TrackSample e = track.at(s0);
+    T_start = lb::planar_pose(e.position.x(), e.position.y(), 1.8, e.heading_rad);
+    T_end = lb::planar_pose(e.position.x(), e.position.y(), 1.8, e.heading_rad + 0.02);
+    T_end.translation() += 5.0 * T_start.linear().col(0);  // 50 m/s
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void BM_Vlp16Revolution(benchmark::State& state, lb::RayPath path, bool moving) {
+  Fixture& fx = fixture();
+  lb::LidarConfig cfg;
+  cfg.ray_path = path;
+  const lb::LidarScanner scanner(cfg);
+  const lb::FiringGrid grid = lb::firing_grid(cfg, 0.0);
+  const double rays = double(grid.end - grid.first) * cfg.spec.laser_count();
+  std::uint64_t frame = 0;
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const lb::LidarFrame f =
+        scanner.scan(*fx.scene, fx.T_start, moving ? fx.T_end : fx.T_start, 0.0, frame++);
+    points = f.points.size();
+    benchmark::DoNotOptimize(f.points.data());
+  }
+  state.counters["rays_per_s"] =
+      benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["points"] = double(points);
+}
+
+BENCHMARK_CAPTURE(BM_Vlp16Revolution, packet16_static, lb::RayPath::kPacket16, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Revolution, single_static, lb::RayPath::kSingle, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Revolution, packet16_moving, lb::RayPath::kPacket16, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Revolution, single_moving, lb::RayPath::kSingle, true)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,28 @@
+#pragma once
+// Box builders for FCNN obstacles: Apollo's minimum-area box over the convex hull
+// (modules/perception/lidar/lib/object_builder / min_box.cc) and a box aligned with a given
+// heading (the network's yaw).
+#include <Eigen/Core>
+#include <lb/core/types.hpp>
+#include <vector>
+
+namespace lb {
+
+// A box fitted to points [m]: length along yaw_rad, width across, height = z extent.
+struct FittedBox {
+  Box3 box;
+  bool valid = false;  // false for an empty point set
+};
+
+// Convex hull of 2D points, counter-clockwise, without collinear points (Andrew's monotone
+// chain). One or two points for degenerate sets.
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
+
+// Minimum-area rectangle with one side on a hull edge (the optimum has one: Freeman & Shapira
+// 1975). length_m >= width_m; yaw_rad along the long side in (-pi/2, pi/2].
+FittedBox min_area_box(const std::vector<Eigen::Vector3d>& points);
+
+// Rectangle aligned with yaw_rad enclosing the points; length along yaw_rad.
+FittedBox heading_box(const std::vector<Eigen::Vector3d>& points, double yaw_rad);
+
+}  // namespace lb

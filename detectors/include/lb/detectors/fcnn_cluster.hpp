@@ -1,0 +1,63 @@
+#pragma once
+// Decoding of the network output and Apollo's Cluster2D (cnnseg cluster2d.h): union-find over
+// the cells that point at object centres.
+#include <array>
+#include <lb/core/types.hpp>
+#include <lb/detectors/fcnn_config.hpp>
+#include <lb/detectors/fcnn_features.hpp>
+#include <lb/detectors/fcnn_model.hpp>
+#include <vector>
+
+namespace lb {
+
+// Channels of the decoded maps (the same order as the raw "deconv0" output).
+enum FcnnChannel : int {
+  kChObjectness = 0,   // sigmoid(logit) * non-empty
+  kChOffsetRow = 1,    // [m] toward the object centre along +row (= -x)
+  kChOffsetCol = 2,    // [m] toward the object centre along +col (= -y)
+  kChConfidence = 3,   // sigmoid
+  kChClass = 4,        // 5 sigmoids, ObjectClass order: unknown, small motor, big motor, ...
+  kChHeadingCos = 9,   // cos 2 theta
+  kChHeadingSin = 10,  // sin 2 theta
+  kChHeight = 11,      // [m] obstacle height (sensor frame, like the features)
+};
+constexpr int kFcnnClasses = 5;
+
+// Decoded per-cell outputs: 12 x rows x cols, channel-major.
+struct FcnnMaps {
+  int rows = 0;
+  int cols = 0;
+  std::vector<float> data;
+  float at(int channel, int row, int col) const {
+    return data[(static_cast<std::size_t>(channel) * rows + row) * cols + col];
+  }
+  float& at(int channel, int row, int col) {
+    return data[(static_cast<std::size_t>(channel) * rows + row) * cols + col];
+  }
+};
+
+// Zero maps of the given size (tests fill them by hand).
+FcnnMaps make_fcnn_maps(int rows, int cols);
+
+// Applies the sigmoids (objectness, confidence, classes) and the non-empty mask.
+FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features);
+
+// One Cluster2D component that passed the filters.
+struct FcnnCluster {
+  std::vector<int> cells;                          // row * cols + col
+  std::vector<std::uint32_t> point_indices;        // into the frame's points
+  double score = 0.0;                              // mean confidence
+  double height_m = 0.0;                           // mean height output
+  std::array<double, kFcnnClasses> class_probs{};  // mean class scores
+  ObjectClass cls = ObjectClass::kUnknown;         // argmax of class_probs
+  double yaw_rad = 0.0;                            // 0.5 atan2(sum sin 2t, sum cos 2t)
+};
+
+// Clusters the object cells. `point_cell` maps each point to its cell (-1 dropped),
+// `cells_per_m` scales the metre offsets to cells. Components with mean confidence below the
+// threshold or fewer than min_points points (after the height cut) are dropped.
+std::vector<FcnnCluster> cluster2d(const FcnnMaps& maps, const std::vector<int>& point_cell,
+                                   const std::vector<LidarPoint>& points, double cells_per_m,
+                                   const Cluster2DConfig& config);
+
+}  // namespace lb

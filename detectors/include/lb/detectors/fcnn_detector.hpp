@@ -1,0 +1,42 @@
+#pragma once
+// The "fcnn" detector: features -> OpenCV DNN -> Cluster2D -> boxes, Apollo's cnnseg pipeline.
+#include <lb/detectors/detector.hpp>
+#include <lb/detectors/fcnn_cluster.hpp>
+#include <lb/detectors/fcnn_config.hpp>
+#include <lb/detectors/fcnn_model.hpp>
+#include <optional>
+
+namespace lb {
+
+class FcnnDetector : public Detector {
+ public:
+  // Loads config.model_path; throws std::invalid_argument / RuntimeError (see FcnnNet::load).
+  explicit FcnnDetector(const FcnnConfig& config);
+  // Uses an already built network (tests and benchmarks).
+  FcnnDetector(const FcnnConfig& config, FcnnNet net);
+  DetectionResult detect(const LidarFrame& frame) override;
+  std::string name() const override { return "fcnn"; }
+  const FcnnConfig& config() const { return config_; }
+
+ private:
+  FcnnConfig config_;
+  FcnnNet net_;
+};
+
+// Turns Cluster2D output into obstacles (sensor frame) with the configured box builder.
+std::vector<Obstacle> fcnn_obstacles(const std::vector<FcnnCluster>& clusters,
+                                     const std::vector<LidarPoint>& points, FcnnBoxMode mode);
+
+// Parses the registry parameters. Keys: model (path; default models/fcnn_<variant>.onnx under
+// the source tree when that file exists), weights (.caffemodel), variant (full|compact),
+// grid (cells), range_m, channels (6|8), min_z_m, max_z_m, objectness_thresh,
+// confidence_thresh, height_thresh_m, min_points, use_all_grids (true|false),
+// box (min_area|heading), backend (opencv|cuda), threads.
+// The layers come from the model file; variant only picks the default file name.
+// Throws std::invalid_argument("key: why").
+FcnnConfig parse_fcnn_params(const DetectorParams& params);
+
+// The registry factory: make_fcnn_detector(params) = FcnnDetector(parse_fcnn_params(params)).
+std::unique_ptr<Detector> make_fcnn_detector(const DetectorParams& params);
+
+}  // namespace lb

@@ -1,0 +1,65 @@
+#pragma once
+// Model files for the FCNN and the OpenCV DNN runtime that runs them.
+// Files: ONNX (input "data" 1 x C x H x W with symbolic H and W, output "deconv0" 1 x 12 x H x W)
+// or Caffe (a .prototxt text plus a .caffemodel NetParameter holding the blobs), both written
+// here by a protobuf-free serializer and loaded through OpenCV's readNetFromONNX /
+// readNetFromCaffe. docs/fcnn.md gives the blob layout the training issue must export.
+#include <filesystem>
+#include <lb/detectors/fcnn_config.hpp>
+#include <lb/detectors/fcnn_features.hpp>
+#include <lb/detectors/fcnn_network.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lb {
+
+// Writes the network as an ONNX model (opset 11). Throws RuntimeError when the file cannot be
+// written, std::invalid_argument for weights that do not fit `arch`.
+void write_fcnn_onnx(const std::filesystem::path& path, const FcnnArchitecture& arch,
+                     const FcnnWeights& weights);
+
+// Writes the network as Caffe files: the layer text (input shape 1 x C x cells x cells) and the
+// binary weights.
+void write_fcnn_caffe(const std::filesystem::path& prototxt,
+                      const std::filesystem::path& caffemodel, const FcnnArchitecture& arch,
+                      const FcnnWeights& weights, int cells);
+
+// The raw network output: 12 x rows x cols, channel-major.
+struct FcnnRawOutput {
+  int rows = 0;
+  int cols = 0;
+  std::vector<float> data;
+};
+
+// true when this OpenCV build can run DNN on CUDA.
+bool fcnn_cuda_available();
+
+// A loaded network (OpenCV DNN under the hood; dnn_adapter.cpp is the one file that sees it).
+class FcnnNet {
+ public:
+  // .onnx -> readNetFromONNX; .prototxt -> readNetFromCaffe(prototxt, weights_path, or the
+  // same stem with .caffemodel when empty). Throws std::invalid_argument naming the file when it
+  // is missing, RuntimeError when OpenCV cannot parse it or the backend is unavailable.
+  static FcnnNet load(const std::string& model_path, const std::string& weights_path,
+                      FcnnBackend backend);
+  // Builds the same network in memory layer by layer (cv::dnn::Net::addLayer with blobs).
+  static FcnnNet build(const FcnnArchitecture& arch, const FcnnWeights& weights,
+                       FcnnBackend backend);
+  FcnnNet(FcnnNet&&) noexcept;
+  FcnnNet& operator=(FcnnNet&&) noexcept;
+  ~FcnnNet();
+
+  // Runs one 1 x C x H x W feature blob; throws RuntimeError unless the output is 1 x 12 x H x W.
+  FcnnRawOutput forward(const FcnnFeatures& features);
+
+ private:
+  struct Impl;
+  explicit FcnnNet(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Sets OpenCV's worker thread count (0 leaves the default).
+void set_fcnn_threads(int threads);
+
+}  // namespace lb

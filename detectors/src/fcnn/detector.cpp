@@ -1,0 +1,76 @@
+#include <chrono>
+#include <filesystem>
+#include <lb/detectors/fcnn_box.hpp>
+#include <lb/detectors/fcnn_detector.hpp>
+#include <stdexcept>
+
+namespace lb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+FcnnDetector::FcnnDetector(const FcnnConfig& config)
+    : FcnnDetector(config, FcnnNet::load(config.model_path, config.weights_path, config.backend)) {}
+
+FcnnDetector::FcnnDetector(const FcnnConfig& config, FcnnNet net)
+    : config_(config), net_(std::move(net)) {
+  validate(config_.grid);
+  set_fcnn_threads(config_.threads);
+}
+
+std::vector<Obstacle> fcnn_obstacles(const std::vector<FcnnCluster>& clusters,
+                                     const std::vector<LidarPoint>& points, FcnnBoxMode mode) {
+  std::vector<Obstacle> out;
+  out.reserve(clusters.size());
+  for (const FcnnCluster& c : clusters) {
+    std::vector<Eigen::Vector3d> pts;
+    pts.reserve(c.point_indices.size());
+    for (const std::uint32_t i : c.point_indices)
+      pts.emplace_back(points[i].x, points[i].y, points[i].z);
+    const FittedBox fit =
+        mode == FcnnBoxMode::kHeading ? heading_box(pts, c.yaw_rad) : min_area_box(pts);
+    if (!fit.valid) continue;
+    Obstacle o;
+    o.id = static_cast<int>(out.size());
+    o.centre = fit.box.centre;
+    o.length_m = fit.box.length_m;
+    o.width_m = fit.box.width_m;
+    o.height_m = fit.box.height_m;
+    o.yaw_rad = fit.box.yaw_rad;
+    o.cls = c.cls;
+    o.confidence = c.score;
+    o.point_indices = c.point_indices;
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+DetectionResult FcnnDetector::detect(const LidarFrame& frame) {
+  DetectionResult result;
+  auto t0 = Clock::now();
+  const FcnnFeatures features = fcnn_features(frame.points, config_.grid);
+  result.timings.push_back({"features", ms_since(t0)});
+  t0 = Clock::now();
+  const FcnnMaps maps = decode_fcnn_output(net_.forward(features), features);
+  result.timings.push_back({"inference", ms_since(t0)});
+  t0 = Clock::now();
+  const std::vector<FcnnCluster> clusters = cluster2d(maps, features.point_cell, frame.points,
+                                                      config_.grid.cells_per_m(), config_.cluster);
+  result.timings.push_back({"clustering", ms_since(t0)});
+  t0 = Clock::now();
+  result.obstacles = fcnn_obstacles(clusters, frame.points, config_.box);
+  result.timings.push_back({"boxes", ms_since(t0)});
+  return result;
+}
+
+std::unique_ptr<Detector> make_fcnn_detector(const DetectorParams& params) {
+  return std::make_unique<FcnnDetector>(parse_fcnn_params(params));
+}
+
+}  // namespace lb

@@ -1,0 +1,123 @@
+// Registry parameters of the "fcnn" detector (flat string map -> FcnnConfig).
+#include <cstdlib>
+#include <filesystem>
+#include <lb/detectors/fcnn_detector.hpp>
+#include <set>
+#include <stdexcept>
+
+namespace lb {
+namespace {
+
+double to_double(const std::string& key, const std::string& v) {
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size())
+    throw std::invalid_argument(key + ": '" + v + "' is not a number");
+  return d;
+}
+
+int to_int(const std::string& key, const std::string& v) {
+  const double d = to_double(key, v);
+  if (d != static_cast<int>(d))
+    throw std::invalid_argument(key + ": '" + v + "' is not an integer");
+  return static_cast<int>(d);
+}
+
+bool to_bool(const std::string& key, const std::string& v) {
+  if (v == "true") return true;
+  if (v == "false") return false;
+  throw std::invalid_argument(key + ": '" + v + "' is not true or false");
+}
+
+// Default model: models/fcnn_<variant>.onnx under $LB_SOURCE_DIR, else the working directory.
+std::string default_model(FcnnVariant variant) {
+  const std::string rel = std::string("models/fcnn_") + to_string(variant) + ".onnx";
+  if (const char* src = std::getenv("LB_SOURCE_DIR")) {
+    const std::filesystem::path p = std::filesystem::path(src) / rel;
+    if (std::filesystem::is_regular_file(p)) return p.string();
+  }
+  if (std::filesystem::is_regular_file(rel)) return rel;
+  throw std::invalid_argument("model: no model file given and " + rel +
+                              " does not exist (the project has no trained FCNN weights yet; "
+                              "pass model: <file.onnx|file.prototxt>)");
+}
+
+void parse_choices(FcnnConfig& c, const DetectorParams& p) {
+  if (auto it = p.find("variant"); it != p.end()) {
+    if (it->second == "full")
+      c.variant = FcnnVariant::kFull;
+    else if (it->second == "compact")
+      c.variant = FcnnVariant::kCompact;
+    else
+      throw std::invalid_argument("variant: '" + it->second + "' is not full or compact");
+  }
+  if (auto it = p.find("box"); it != p.end()) {
+    if (it->second == "min_area")
+      c.box = FcnnBoxMode::kMinArea;
+    else if (it->second == "heading")
+      c.box = FcnnBoxMode::kHeading;
+    else
+      throw std::invalid_argument("box: '" + it->second + "' is not min_area or heading");
+  }
+  if (auto it = p.find("backend"); it != p.end()) {
+    if (it->second == "opencv")
+      c.backend = FcnnBackend::kOpenCvCpu;
+    else if (it->second == "cuda")
+      c.backend = FcnnBackend::kCuda;
+    else
+      throw std::invalid_argument("backend: '" + it->second + "' is not opencv or cuda");
+  }
+}
+
+}  // namespace
+
+FcnnConfig parse_fcnn_params(const DetectorParams& p) {
+  static const std::set<std::string> known = {"model",
+                                              "weights",
+                                              "variant",
+                                              "grid",
+                                              "range_m",
+                                              "channels",
+                                              "min_z_m",
+                                              "max_z_m",
+                                              "objectness_thresh",
+                                              "confidence_thresh",
+                                              "height_thresh_m",
+                                              "min_points",
+                                              "use_all_grids",
+                                              "box",
+                                              "backend",
+                                              "threads"};
+  for (const auto& [key, value] : p)
+    if (!known.count(key)) throw std::invalid_argument(key + ": unknown fcnn parameter");
+  FcnnConfig c;
+  parse_choices(c, p);
+  const auto get = [&](const char* key, auto& field, auto convert) {
+    if (auto it = p.find(key); it != p.end()) field = convert(key, it->second);
+  };
+  get("grid", c.grid.cells, to_int);
+  get("range_m", c.grid.range_m, to_double);
+  get("channels", c.grid.channels, to_int);
+  get("min_z_m", c.grid.min_z_m, to_double);
+  get("max_z_m", c.grid.max_z_m, to_double);
+  get("objectness_thresh", c.cluster.objectness_thresh, to_double);
+  get("confidence_thresh", c.cluster.confidence_thresh, to_double);
+  get("height_thresh_m", c.cluster.height_thresh_m, to_double);
+  get("min_points", c.cluster.min_points, to_int);
+  get("use_all_grids", c.cluster.use_all_grids, to_bool);
+  get("threads", c.threads, to_int);
+  validate(c.grid);
+  if (c.threads < 0) throw std::invalid_argument("threads: must be >= 0");
+  if (auto it = p.find("weights"); it != p.end()) c.weights_path = it->second;
+  const auto model = p.find("model");
+  c.model_path =
+      model != p.end() && !model->second.empty() ? model->second : default_model(c.variant);
+  return c;
+}
+
+}  // namespace lb

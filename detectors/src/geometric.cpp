@@ -1,0 +1,129 @@
+// The geometric detector's single-frame front end (the paper's Sec. IV).
+#include <chrono>
+#include <cmath>
+#include <lb/detectors/geometric.hpp>
+
+#include "opencv_adapter.hpp"
+
+namespace lb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point& t0) {
+  const auto t1 = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  t0 = t1;
+  return ms;
+}
+
+// Points inside the grid's square (finite ones), with their frame indices.
+void gather_in_range(const LidarFrame& frame, double half_m, std::vector<Eigen::Vector3f>& pts,
+                     std::vector<std::uint32_t>& index) {
+  pts.reserve(frame.points.size());
+  index.reserve(frame.points.size());
+  for (std::size_t i = 0; i < frame.points.size(); ++i) {
+    const auto& p = frame.points[i];
+    if (!(std::abs(p.x) < half_m && std::abs(p.y) < half_m && std::isfinite(p.z))) continue;
+    pts.emplace_back(p.x, p.y, p.z);
+    index.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+double ground_z_at(const GroundPlane& plane, const Eigen::Vector2d& xy) {
+  const auto& n = plane.normal;
+  return -(n.x() * xy.x() + n.y() * xy.y() + plane.offset) / n.z();
+}
+
+// Per component: the grid rectangle (the paper's centre of symmetry and equivalent size), its
+// points and their height; components under the second noise threshold are dropped.
+std::vector<GeometricCluster> build_clusters(const std::vector<opencv_adapter::GridComponent>& cc,
+                                             const OccupancyGrid& grid,
+                                             const std::vector<int>& cell_of_point,
+                                             const std::vector<std::uint32_t>& frame_index,
+                                             const std::vector<Eigen::Vector2f>& xy,
+                                             const std::vector<float>& height,
+                                             const GridConfig& cfg) {
+  std::vector<GeometricCluster> all(cc.size());
+  for (std::size_t k = 0; k < cc.size(); ++k) {
+    const auto& c = cc[k];
+    auto& out = all[k];
+    const Eigen::Vector2d lo = grid.cell_centre(c.row_min, c.col_min);
+    const Eigen::Vector2d hi = grid.cell_centre(c.row_min + c.rows - 1, c.col_min + c.cols - 1);
+    out.centre_xy = 0.5 * (lo + hi);
+    out.length_m = c.rows * grid.cell_size_m;
+    out.width_m = c.cols * grid.cell_size_m;
+    out.cells = c.area_cells;
+  }
+  for (std::size_t i = 0; i < cell_of_point.size(); ++i) {
+    if (cell_of_point[i] < 0) continue;
+    const int label = grid.labels[static_cast<std::size_t>(cell_of_point[i])];
+    if (label <= 0) continue;
+    auto& out = all[static_cast<std::size_t>(label - 1)];
+    out.point_indices.push_back(frame_index[i]);
+    out.points_xy.push_back(xy[i]);
+    out.height_m = std::max(out.height_m, static_cast<double>(height[i]));
+  }
+  std::vector<GeometricCluster> kept;
+  for (auto& c : all)
+    if (static_cast<int>(c.point_indices.size()) >= cfg.cluster_min_points &&
+        c.cells >= cfg.cluster_min_cells)
+      kept.push_back(std::move(c));
+  return kept;
+}
+
+}  // namespace
+
+GeometricFrontEnd run_geometric_front_end(const LidarFrame& frame, const GeometricConfig& config,
+                                          OccupancyGrid& grid) {
+  GeometricFrontEnd out;
+  auto t0 = Clock::now();
+  const double half = -grid.origin_x_m;
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<std::uint32_t> index;
+  gather_in_range(frame, half, pts, index);
+  out.points_in_range = pts.size();
+  const auto ground =
+      segment_ground(pts, config.ground, -half, half, frame.mount.height_above_ground_m);
+  out.ground_planes = ground.planes;
+  out.ground_points = ground.ground_count;
+  out.timings.push_back({"ground", ms_since(t0)});
+
+  // Non-ground points in the height band, projected onto their segment's plane.
+  std::vector<Eigen::Vector2f> xy;
+  std::vector<float> height;
+  std::vector<std::uint32_t> frame_index;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const float h = ground.height_m[i];
+    if (ground.is_ground[i] || h < config.grid.min_height_m || h > config.grid.max_height_m)
+      continue;
+    const auto& n = ground.planes[static_cast<std::size_t>(ground.segment_of_point[i])].normal;
+    const Eigen::Vector3f p = pts[i] - h * n.cast<float>();
+    xy.emplace_back(p.x(), p.y());
+    height.push_back(h);
+    frame_index.push_back(index[i]);
+  }
+  out.above_ground_points = frame_index;
+  clear_grid(grid);
+  const std::vector<int> cell_of_point = count_points(grid, xy);
+  mark_occupied(grid);
+  out.timings.push_back({"grid", ms_since(t0)});
+
+  opencv_adapter::open_close(grid.occupied, grid.rows, grid.cols, config.grid.opening_size_cells,
+                             config.grid.closing_size_cells);
+  out.timings.push_back({"morphology", ms_since(t0)});
+
+  const auto cc =
+      opencv_adapter::connected_components(grid.occupied, grid.rows, grid.cols, grid.labels);
+  out.clusters = build_clusters(cc, grid, cell_of_point, frame_index, xy, height, config.grid);
+  const double seg_len = 2.0 * half / static_cast<double>(ground.planes.size());
+  for (auto& c : out.clusters) {
+    const int s = std::clamp(static_cast<int>(std::floor((c.centre_xy.x() + half) / seg_len)), 0,
+                             static_cast<int>(ground.planes.size()) - 1);
+    c.ground_z_m = ground_z_at(ground.planes[static_cast<std::size_t>(s)], c.centre_xy);
+  }
+  out.timings.push_back({"components", ms_since(t0)});
+  return out;
+}
+
+}  // namespace lb

@@ -1,0 +1,142 @@
+// DetectorParams (flat string map) -> GeometricConfig.
+#include <cmath>
+#include <lb/detectors/geometric.hpp>
+#include <limits>
+#include <stdexcept>
+#include <variant>
+
+namespace lb {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Spec {
+  const char* key;
+  std::variant<double*, int*, bool*, std::uint64_t*, LShapeCriterion*> target;
+  double min = 0.0;  // inclusive bounds on numbers
+  double max = kInf;
+};
+
+std::vector<Spec> specs(GeometricConfig& c, bool lshape) {
+  auto& g = c.ground;
+  auto& r = c.grid;
+  auto& t = c.tracker;
+  std::vector<Spec> s = {
+      {"ground_segments", &g.segments, 1, 1000},
+      {"ground_lpr_count", &g.lpr_count, 1, 1e6},
+      {"ground_seed_threshold_m", &g.seed_threshold_m, 0, 100},
+      {"ground_distance_threshold_m", &g.distance_threshold_m, 1e-4, 100},
+      {"ground_iterations", &g.iterations, 1, 100},
+      {"ground_ransac_max_iterations", &g.ransac_max_iterations, 1, 1e6},
+      {"ground_ransac_probability", &g.ransac_probability, 1e-6, 1},
+      {"ground_max_tilt_deg", &g.max_tilt_deg, 0, 90},
+      {"ground_min_segment_points", &g.min_segment_points, 3, 1e9},
+      {"ground_max_step_m", &g.max_step_m, 0, 100},
+      {"seed", &g.seed},
+      {"cell_size_m", &r.cell_size_m, 0.01, 100},
+      {"grid_range_m", &r.range_m, 1, 1000},
+      {"min_height_m", &r.min_height_m, 0, 100},
+      {"max_height_m", &r.max_height_m, 0, 1000},
+      {"cell_points_at_ref", &r.cell_points_at_ref, 0, 65535},
+      {"cell_ref_range_m", &r.cell_ref_range_m, 0.01, 1000},
+      {"cell_density_exponent", &r.cell_density_exponent, 0, 10},
+      {"cell_min_points", &r.cell_min_points, 1, 65535},
+      {"opening_size_cells", &r.opening_size_cells, 0, 50},
+      {"closing_size_cells", &r.closing_size_cells, 0, 50},
+      {"cluster_min_points", &r.cluster_min_points, 0, 1e9},
+      {"cluster_min_cells", &r.cluster_min_cells, 0, 1e9},
+      {"tracking", &c.tracking},
+      {"output_unconfirmed", &c.output_unconfirmed},
+      {"track_gate_m", &t.gate_m, 0, 1000},
+      {"track_accel_std_mps2", &t.accel_std_mps2, 0, 1000},
+      {"track_measurement_std_m", &t.measurement_std_m, 1e-4, 100},
+      {"track_initial_velocity_std_mps", &t.initial_velocity_std_mps, 1e-4, 1000},
+      {"track_confirm_hits", &t.confirm_hits, 1, 1000},
+      {"track_max_misses", &t.max_misses, 0, 1000},
+  };
+  if (lshape) {
+    s.push_back({"carry_box_size", &t.carry_box_size});
+    s.push_back({"track_heading_min_speed_mps", &t.heading_min_speed_mps, 0, 1000});
+    s.push_back({"lshape_angle_step_deg", &c.lshape.angle_step_deg, 0.01, 45});
+    s.push_back({"lshape_refine_step_deg", &c.lshape.refine_step_deg, 0, 45});
+    s.push_back({"lshape_criterion", &c.lshape.criterion});
+    s.push_back({"lshape_coarse_max_points", &c.lshape.coarse_max_points, 2, 1e9});
+    s.push_back({"lshape_closeness_d0_m", &c.lshape.closeness_min_distance_m, 1e-6, 10});
+  }
+  return s;
+}
+
+double parse_number(const std::string& key, const std::string& text, double lo, double hi) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(key + ": '" + text + "' is not a number");
+  if (v < lo || v > hi)
+    throw std::invalid_argument(key + ": " + text + " outside [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  return v;
+}
+
+void assign(const Spec& s, const std::string& text) {
+  const std::string key = s.key;
+  if (auto* d = std::get_if<double*>(&s.target)) {
+    **d = parse_number(key, text, s.min, s.max);
+  } else if (auto* i = std::get_if<int*>(&s.target)) {
+    const double v = parse_number(key, text, s.min, s.max);
+    if (v != std::floor(v)) throw std::invalid_argument(key + ": '" + text + "' is not an integer");
+    **i = static_cast<int>(v);
+  } else if (auto* u = std::get_if<std::uint64_t*>(&s.target)) {
+    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+      throw std::invalid_argument(key + ": '" + text + "' is not a non-negative integer");
+    **u = std::stoull(text);
+  } else if (auto* b = std::get_if<bool*>(&s.target)) {
+    if (text == "true" || text == "True" || text == "yes" || text == "on" || text == "1") {
+      **b = true;
+    } else if (text == "false" || text == "False" || text == "no" || text == "off" || text == "0") {
+      **b = false;
+    } else {
+      throw std::invalid_argument(key + ": '" + text + "' is not a boolean");
+    }
+  } else if (auto* c = std::get_if<LShapeCriterion*>(&s.target)) {
+    if (text == "variance") {
+      **c = LShapeCriterion::kVariance;
+    } else if (text == "closeness") {
+      **c = LShapeCriterion::kCloseness;
+    } else {
+      throw std::invalid_argument(key + ": '" + text + "' is not 'variance' or 'closeness'");
+    }
+  }
+}
+
+}  // namespace
+
+GeometricConfig parse_geometric_params(const DetectorParams& params, bool lshape) {
+  GeometricConfig config;
+  config.use_lshape = lshape;
+  config.tracker.carry_box_size = lshape;
+  const std::vector<Spec> table = specs(config, lshape);
+  for (const auto& [key, text] : params) {
+    const Spec* spec = nullptr;
+    for (const auto& s : table)
+      if (key == s.key) spec = &s;
+    if (!spec) throw std::invalid_argument(key + ": unknown parameter");
+    assign(*spec, text);
+  }
+  if (config.grid.max_height_m <= config.grid.min_height_m)
+    throw std::invalid_argument("max_height_m: must exceed min_height_m");
+  return config;
+}
+
+std::vector<std::string> geometric_param_keys(bool lshape) {
+  GeometricConfig scratch;
+  std::vector<std::string> keys;
+  for (const auto& s : specs(scratch, lshape)) keys.emplace_back(s.key);
+  return keys;
+}
+
+}  // namespace lb

@@ -1,0 +1,114 @@
+#include <lb/detectors/ground.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcl_adapter.hpp"
+
+namespace lb {
+namespace {
+
+// The LPR (Zermas et al. 2017, Alg. 1, ExtractInitialSeeds): the mean z of the lowest points,
+// so a few spurious low returns do not set the seed height on their own.
+double lowest_point_representative(std::vector<float> z, int lpr_count) {
+  const std::size_t n = std::min<std::size_t>(z.size(), static_cast<std::size_t>(lpr_count));
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(n - 1), z.end());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += z[i];
+  return sum / static_cast<double>(n);
+}
+
+// Fits one segment's plane; returns fitted=false when the segment cannot support a plane.
+GroundPlane fit_segment(const std::vector<Eigen::Vector3f>& pts, const GroundConfig& cfg,
+                        std::uint64_t seed) {
+  GroundPlane plane;
+  if (pts.size() < static_cast<std::size_t>(std::max(cfg.min_segment_points, 3))) return plane;
+  std::vector<float> z(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) z[i] = pts[i].z();
+  const double lpr = lowest_point_representative(std::move(z), std::max(cfg.lpr_count, 1));
+  std::vector<Eigen::Vector3f> current;
+  for (const auto& p : pts)
+    if (p.z() < lpr + cfg.seed_threshold_m) current.push_back(p);
+  pcl_adapter::RansacPlaneParams rp;
+  rp.distance_threshold_m = cfg.distance_threshold_m;
+  rp.max_iterations = cfg.ransac_max_iterations;
+  rp.probability = cfg.ransac_probability;
+  const double cos_max_tilt = std::cos(cfg.max_tilt_deg * M_PI / 180.0);
+  for (int it = 0; it < std::max(cfg.iterations, 1); ++it) {
+    rp.seed = seed + static_cast<std::uint64_t>(it);
+    const auto fit = pcl_adapter::fit_plane_ransac(current, rp);
+    if (!fit.ok || fit.normal.z() < cos_max_tilt) break;
+    plane.normal = fit.normal;
+    plane.offset = fit.offset;
+    plane.fitted = true;
+    // Next iteration's ground estimate: every segment point close to the plane (Alg. 1).
+    current.clear();
+    for (const auto& p : pts)
+      if (std::abs(plane.height_above(p)) < cfg.distance_threshold_m) current.push_back(p);
+  }
+  return plane;
+}
+
+double z_at(const GroundPlane& p, double x_m) {
+  return -(p.normal.x() * x_m + p.offset) / p.normal.z();
+}
+
+// Fits segments from the sensor's outward, each checked for continuity with its inner
+// neighbour (the nominal mounting plane for the sensor's own segment): a plane that steps by
+// more than max_step_m at the shared boundary (e.g. fitted to a far vehicle's lowest ring
+// where no ground is seen) is rejected and the segment borrows the inner neighbour's plane.
+void fit_outward(std::vector<GroundPlane>& planes,
+                 const std::vector<std::vector<Eigen::Vector3f>>& seg_pts, const GroundConfig& cfg,
+                 double x_min_m, double seg_len_m, double sensor_height_m) {
+  const int n = static_cast<int>(planes.size());
+  const int s0 = std::clamp(static_cast<int>(std::floor(-x_min_m / seg_len_m)), 0, n - 1);
+  const GroundPlane nominal{Eigen::Vector3d::UnitZ(), sensor_height_m, false};
+  auto fit_one = [&](int s, const GroundPlane& inner, double boundary_x) {
+    GroundPlane p = fit_segment(seg_pts[static_cast<std::size_t>(s)], cfg,
+                                cfg.seed * 1000003ULL + static_cast<std::uint64_t>(s) * 97ULL);
+    if (p.fitted && std::abs(z_at(p, boundary_x) - z_at(inner, boundary_x)) <= cfg.max_step_m)
+      return p;
+    GroundPlane borrowed = inner;
+    borrowed.fitted = false;
+    return borrowed;
+  };
+  planes[static_cast<std::size_t>(s0)] = fit_one(s0, nominal, 0.0);
+  for (int s = s0 + 1; s < n; ++s)
+    planes[static_cast<std::size_t>(s)] =
+        fit_one(s, planes[static_cast<std::size_t>(s - 1)], x_min_m + s * seg_len_m);
+  for (int s = s0 - 1; s >= 0; --s)
+    planes[static_cast<std::size_t>(s)] =
+        fit_one(s, planes[static_cast<std::size_t>(s + 1)], x_min_m + (s + 1) * seg_len_m);
+}
+
+}  // namespace
+
+GroundSegmentation segment_ground(const std::vector<Eigen::Vector3f>& points_sensor,
+                                  const GroundConfig& config, double x_min_m, double x_max_m,
+                                  double sensor_height_m) {
+  GroundSegmentation out;
+  const int n_seg = std::max(config.segments, 1);
+  const double seg_len = (x_max_m - x_min_m) / n_seg;
+  const std::size_t n = points_sensor.size();
+  out.segment_of_point.resize(n);
+  std::vector<std::vector<Eigen::Vector3f>> seg_pts(static_cast<std::size_t>(n_seg));
+  for (std::size_t i = 0; i < n; ++i) {
+    const int s = static_cast<int>(std::floor((points_sensor[i].x() - x_min_m) / seg_len));
+    out.segment_of_point[i] = std::clamp(s, 0, n_seg - 1);
+    seg_pts[static_cast<std::size_t>(out.segment_of_point[i])].push_back(points_sensor[i]);
+  }
+  out.planes.resize(static_cast<std::size_t>(n_seg));
+  fit_outward(out.planes, seg_pts, config, x_min_m, seg_len, sensor_height_m);
+  out.height_m.resize(n);
+  out.is_ground.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& plane = out.planes[static_cast<std::size_t>(out.segment_of_point[i])];
+    const double h = plane.height_above(points_sensor[i]);
+    out.height_m[i] = static_cast<float>(h);
+    out.is_ground[i] = std::abs(h) < config.distance_threshold_m ? 1 : 0;
+    out.ground_count += out.is_ground[i];
+  }
+  return out;
+}
+
+}  // namespace lb

@@ -1,0 +1,63 @@
+// The one translation unit of detectors/ that uses PCL types.
+#include "pcl_adapter.hpp"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
+
+namespace lb::pcl_adapter {
+namespace {
+
+// PCL seeds its sample generator with a constant (or the clock); this exposes the generator
+// so every draw comes from the configured seed.
+class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
+ public:
+  SeededPlaneModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, std::uint64_t seed)
+      : pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, false) {
+    rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
+  }
+};
+
+}  // namespace
+
+PlaneFit fit_plane_ransac(const std::vector<Eigen::Vector3f>& points,
+                          const RansacPlaneParams& params) {
+  PlaneFit fit;
+  if (points.size() < 3) return fit;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    (*cloud)[i].x = points[i].x();
+    (*cloud)[i].y = points[i].y();
+    (*cloud)[i].z = points[i].z();
+  }
+  auto model = std::make_shared<SeededPlaneModel>(cloud, params.seed);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, params.distance_threshold_m);
+  ransac.setMaxIterations(params.max_iterations);
+  ransac.setProbability(params.probability);
+  if (!ransac.computeModel()) return fit;
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  if (inliers.size() < 3) return fit;
+  Eigen::VectorXf coeffs;
+  ransac.getModelCoefficients(coeffs);
+  Eigen::VectorXf refined = coeffs;
+  model->optimizeModelCoefficients(inliers, coeffs, refined);
+  Eigen::Vector3d n(refined[0], refined[1], refined[2]);
+  const double norm = n.norm();
+  if (!(norm > 0.0)) return fit;
+  double d = refined[3] / norm;
+  n /= norm;
+  if (n.z() < 0.0) {
+    n = -n;
+    d = -d;
+  }
+  fit.ok = true;
+  fit.normal = n;
+  fit.offset = d;
+  fit.inlier_count = inliers.size();
+  return fit;
+}
+
+}  // namespace lb::pcl_adapter

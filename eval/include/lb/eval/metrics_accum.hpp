@@ -1,0 +1,59 @@
+#pragma once
+// Accumulators behind the Evaluator (raw per-frame values) and their summaries; internal to
+// lb_eval, in a header so that accumulation (metrics.cpp) and summary (metrics_summary.cpp)
+// stay in files of their own.
+#include <lb/eval/metrics.hpp>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lb::eval::detail {
+
+struct TargetAccum {
+  std::size_t frames = 0, detected = 0;
+  std::vector<double> dx, dy, l, w;
+
+  void add(const Obstacle* o, const Eigen::Vector2d& gt_xy) {
+    ++frames;
+    if (!o) return;
+    ++detected;
+    dx.push_back(o->centre.x() - gt_xy.x());
+    dy.push_back(o->centre.y() - gt_xy.y());
+    l.push_back(o->length_m);
+    w.push_back(o->width_m);
+  }
+};
+
+struct PrAccum {
+  std::size_t tp = 0, fp = 0, fn = 0;
+  std::vector<std::pair<double, bool>> scored;  // (confidence, true positive)
+};
+
+struct GtAccum {
+  TargetAccum target;
+  std::map<std::string, TargetAccum> by_phase;
+  std::vector<TargetAccum> by_range;
+  std::size_t hits = 0, misses = 0, fps = 0;
+  std::vector<PrAccum> pr;
+  std::vector<double> yaw_err;
+  std::size_t id_switches = 0;
+  std::optional<int> last_id;
+};
+
+struct DetAccum {
+  std::size_t frames = 0, failed = 0;
+  GtAccum exact, rtk;
+  std::vector<double> frame_ms;
+  std::map<std::string, std::vector<double>> stage_ms;
+  std::vector<double> dme_x, dme_y, rme_x, rme_y, dmr_x, dmr_y;
+};
+
+OffsetStats offset_stats(const std::vector<double>& v);
+SizeStats size_stats(const std::vector<double>& v);
+LatencyStats latency_stats(const std::vector<double>& v);
+TargetMetrics summarise(const TargetAccum& a);
+GtMetrics summarise(const GtAccum& a, const MetricsConfig& c);
+
+}  // namespace lb::eval::detail

@@ -1,0 +1,56 @@
+#pragma once
+// report.html: a self-contained page (PNGs embedded as base64 data URIs, copies in plots/)
+// rebuilt from a run folder's results.json, per_frame.csv and report_data.json; and the
+// side-by-side comparison of several run folders.
+#include <filesystem>
+#include <lb/eval/metrics.hpp>
+#include <lb/eval/report_plots.hpp>
+#include <lb/eval/results.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lb::eval {
+
+struct ReportOptions {
+  std::string title = "lidarbench run";
+  std::string gnuplot = "gnuplot";  // executable, looked up on PATH
+};
+
+struct ReportResult {
+  std::filesystem::path html;
+  std::size_t n_plots = 0;
+  bool plots_ok = true;    // false when gnuplot is missing or failed (tables are still written)
+  std::string plot_error;  // why
+};
+
+// The page itself, from already-loaded inputs; plot PNGs are read from plots and embedded.
+std::string report_html(const nlohmann::json& results, const ReportData& data,
+                        const std::vector<Plot>& plots, const std::string& title,
+                        const std::string& plot_error);
+
+// Reads run_dir/results.json (required), per_frame.csv and report_data.json (optional), draws
+// run_dir/plots/*.png and writes run_dir/report.html atomically.
+ReportResult render_report(const std::filesystem::path& run_dir, const ReportOptions& opt = {});
+
+// For the runner: write_eval_outputs() and then render_report().
+ReportResult write_run_report(const std::filesystem::path& run_dir, const RunMetrics& m,
+                              const std::vector<FrameRow>& rows, const ReportData& data,
+                              const ReportOptions& opt = {});
+
+// Headline metrics of several runs, one row per (run, detector).
+struct CompareRow {
+  std::string run, detector;
+  std::vector<std::optional<double>> values;  // in CompareTable::columns order
+};
+struct CompareTable {
+  std::vector<std::string> columns;
+  std::vector<CompareRow> rows;
+};
+
+// Reads DIR/results.json of each run; ConfigError when one is missing or malformed.
+CompareTable compare_runs(const std::vector<std::filesystem::path>& run_dirs);
+std::string compare_text(const CompareTable& t);
+std::string compare_html(const CompareTable& t);
+
+}  // namespace lb::eval

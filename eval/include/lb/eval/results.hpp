@@ -1,0 +1,55 @@
+#pragma once
+// The run folder's evaluation files: results.json (metrics), per_frame.csv (one row per frame
+// and detector) and report_data.json (BEV snapshots and the run's configuration), all written
+// atomically. The report is rebuilt from these alone (lidarbench report DIR).
+#include <Eigen/Core>
+#include <filesystem>
+#include <lb/core/types.hpp>
+#include <lb/eval/metrics.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace lb::eval {
+
+// A few frames' points, ground truth and detections for the bird's-eye-view plots.
+struct BevSnapshot {
+  double t_s = 0.0;
+  std::vector<Eigen::Vector3f> points;               // sensor frame [m]
+  std::vector<Box3> gt;                              // sensor frame
+  std::map<std::string, std::vector<Obstacle>> det;  // by detector name, sensor frame
+};
+
+// What the report needs beyond results.json and per_frame.csv.
+struct ReportData {
+  std::string config_text;  // e.g. the resolved scenario YAML
+  std::vector<BevSnapshot> bev;
+};
+
+inline constexpr const char* kResultsJson = "results.json";
+inline constexpr const char* kPerFrameCsv = "per_frame.csv";
+inline constexpr const char* kReportDataJson = "report_data.json";
+
+// results.json: {"detectors": {NAME: {"exact": M, "rtk": M, ...}}, ...}; no data -> null.
+nlohmann::json to_json(const RunMetrics& m);
+void write_results_json(const std::filesystem::path& file, const RunMetrics& m);
+
+std::string per_frame_csv(const std::vector<FrameRow>& rows);
+void write_per_frame_csv(const std::filesystem::path& file, const std::vector<FrameRow>& rows);
+// Throws ConfigError (file, line, column) on a malformed file, RuntimeError when unreadable.
+std::vector<FrameRow> read_per_frame_csv(const std::filesystem::path& file);
+
+nlohmann::json to_json(const ReportData& d);
+ReportData report_data_from_json(const nlohmann::json& j, const std::string& file);
+void write_report_data(const std::filesystem::path& file, const ReportData& d);
+ReportData read_report_data(const std::filesystem::path& file);
+
+// Reads a JSON file; ConfigError naming the file and line on a parse error.
+nlohmann::json read_json_file(const std::filesystem::path& file);
+
+// Writes results.json, per_frame.csv and report_data.json into run_dir.
+void write_eval_outputs(const std::filesystem::path& run_dir, const RunMetrics& m,
+                        const std::vector<FrameRow>& rows, const ReportData& d);
+
+}  // namespace lb::eval

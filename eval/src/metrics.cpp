@@ -1,0 +1,245 @@
+// The Evaluator: per-frame association and accumulation, then summaries (docs/evaluation.md).
+#include <cmath>
+#include <lb/core/pose.hpp>
+#include <lb/eval/metrics.hpp>
+#include <lb/eval/metrics_accum.hpp>
+#include <lb/eval/metrics_stats.hpp>
+#include <limits>
+
+namespace lb::eval {
+
+using namespace detail;  // the accumulators (metrics_accum.hpp)
+
+namespace {
+
+// The ground truth as one association sees it.
+struct GtView {
+  std::vector<Box3> boxes;
+  std::vector<bool> care;  // counts in precision/recall (else "don't care")
+  int target = -1;
+  bool target_counted = false;  // in the evaluated area with enough returns
+  double target_range_m = 0;
+};
+
+double horizontal_range(const Eigen::Vector3d& c) { return c.head<2>().norm(); }
+
+double max_range(const MetricsConfig& c) {
+  return c.range_bins_m.empty() ? std::numeric_limits<double>::infinity() : c.range_bins_m.back();
+}
+
+int range_bin(const MetricsConfig& c, double r) {
+  for (std::size_t i = 0; i + 1 < c.range_bins_m.size(); ++i)
+    if (r >= c.range_bins_m[i] && r < c.range_bins_m[i + 1]) return static_cast<int>(i);
+  return -1;
+}
+
+// Heading error folded into (-pi/2, pi/2]: a box's heading is ambiguous by pi.
+double fold_yaw(double e) {
+  e = wrap_angle(e);
+  if (e > M_PI / 2) e -= M_PI;
+  if (e <= -M_PI / 2) e += M_PI;
+  return e;
+}
+
+GtView make_view(const EvalFrame& f, const MetricsConfig& c, bool use_rtk) {
+  GtView v;
+  const double r_max = max_range(c);
+  for (std::size_t j = 0; j < f.gt.size(); ++j) {
+    const GtObject& g = f.gt[j];
+    Box3 b = g.box_sensor;
+    if (g.is_target && v.target < 0) {
+      v.target = static_cast<int>(j);
+      if (use_rtk) b.centre.head<2>() = *f.rtk_target_xy;
+      v.target_range_m = horizontal_range(b.centre);
+      v.target_counted = v.target_range_m < r_max && g.n_points >= c.target_min_points;
+    }
+    v.care.push_back(horizontal_range(b.centre) < r_max && g.n_points >= c.actor_min_points);
+    v.boxes.push_back(b);
+  }
+  return v;
+}
+
+void accumulate_pr(GtAccum& acc, const GtView& v, const DetectorFrame& d, const MetricsConfig& c) {
+  if (acc.pr.size() != c.pr_criteria.size()) acc.pr.resize(c.pr_criteria.size());
+  std::vector<Box3> det;
+  std::vector<double> conf;
+  for (const Obstacle& o : d.obstacles) {
+    det.push_back(obstacle_box(o));
+    conf.push_back(o.confidence);
+  }
+  const double r_max = max_range(c);
+  for (std::size_t k = 0; k < c.pr_criteria.size(); ++k) {
+    const Association a = associate_by_confidence(det, conf, v.boxes, c.pr_criteria[k]);
+    PrAccum& p = acc.pr[k];
+    for (const Match& m : a.matches) {
+      if (!v.care[m.gt]) continue;  // matched a don't-care actor: neither TP nor FP
+      ++p.tp;
+      p.scored.emplace_back(conf[m.det], true);
+    }
+    for (int i : a.unmatched_det) {
+      if (horizontal_range(det[i].centre) >= r_max) continue;
+      ++p.fp;
+      p.scored.emplace_back(conf[i], false);
+    }
+    for (int j : a.unmatched_gt) p.fn += v.care[j] ? 1 : 0;
+  }
+}
+
+// Associates one detector's obstacles with one ground truth; returns the target's obstacle.
+const Obstacle* accumulate_gt(GtAccum& acc, const GtView& v, const DetectorFrame& d,
+                              const std::string& phase, const MetricsConfig& c) {
+  std::vector<Eigen::Vector2d> det_xy, gt_xy;
+  for (const Obstacle& o : d.obstacles) det_xy.push_back(o.centre.head<2>());
+  for (const Box3& b : v.boxes) gt_xy.push_back(b.centre.head<2>());
+  const Association a = associate_nearest(det_xy, gt_xy, c.gate_m);
+  const Obstacle* target = nullptr;
+  for (const Match& m : a.matches) {
+    acc.hits += v.care[m.gt] ? 1 : 0;
+    if (m.gt == v.target) target = &d.obstacles[m.det];
+  }
+  for (int j : a.unmatched_gt) acc.misses += v.care[j] ? 1 : 0;
+  for (int i : a.unmatched_det) acc.fps += det_xy[i].norm() < max_range(c) ? 1 : 0;
+  accumulate_pr(acc, v, d, c);
+  if (v.target < 0 || !v.target_counted) return target;
+
+  const Box3& tb = v.boxes[v.target];
+  const Eigen::Vector2d t_xy = tb.centre.head<2>();
+  if (acc.by_range.size() + 1 != c.range_bins_m.size() && !c.range_bins_m.empty())
+    acc.by_range.resize(c.range_bins_m.size() - 1);
+  acc.target.add(target, t_xy);
+  acc.by_phase[phase].add(target, t_xy);
+  const int bin = range_bin(c, v.target_range_m);
+  if (bin >= 0) acc.by_range[bin].add(target, t_xy);
+  if (target && target->yaw_rad) acc.yaw_err.push_back(fold_yaw(*target->yaw_rad - tb.yaw_rad));
+  if (target) {
+    if (acc.last_id && *acc.last_id != target->id) ++acc.id_switches;
+    acc.last_id = target->id;
+  }
+  return target;
+}
+
+}  // namespace
+
+struct Evaluator::State {
+  std::size_t frames = 0, with_target = 0, with_rtk = 0;
+  std::vector<double> rtk_dx, rtk_dy, rtk_h;
+  std::map<std::string, DetAccum> det;
+};
+
+Evaluator::Evaluator(MetricsConfig config)
+    : config_(std::move(config)), state_(std::make_unique<State>()) {}
+Evaluator::~Evaluator() = default;
+
+namespace {
+
+FrameRow make_row(const EvalFrame& f, const std::string& name, const DetectorFrame& d,
+                  const GtView& ve, const Obstacle* oe, const Obstacle* orr) {
+  FrameRow r;
+  r.t_s = f.t_s;
+  r.frame = f.frame;
+  r.detector = name;
+  r.phase = f.phase;
+  r.failed = d.failed;
+  r.n_obstacles = d.obstacles.size();
+  r.frame_ms = d.frame_ms;
+  r.target_present = ve.target >= 0;
+  r.matched = oe != nullptr;
+  r.matched_rtk = orr != nullptr;
+  if (r.target_present) {
+    const Box3& b = ve.boxes[ve.target];
+    r.range_m = ve.target_range_m;
+    r.x_gt_m = b.centre.x();
+    r.y_gt_m = b.centre.y();
+    r.l_gt_m = b.length_m;
+    r.w_gt_m = b.width_m;
+    r.yaw_gt_rad = b.yaw_rad;
+  }
+  if (f.rtk_target_xy) {
+    r.x_rtk_m = f.rtk_target_xy->x();
+    r.y_rtk_m = f.rtk_target_xy->y();
+  }
+  if (oe) {
+    r.x_est_m = oe->centre.x();
+    r.y_est_m = oe->centre.y();
+    r.l_est_m = oe->length_m;
+    r.w_est_m = oe->width_m;
+    r.yaw_est_rad = oe->yaw_rad;
+    r.track_id = oe->id;
+  }
+  return r;
+}
+
+}  // namespace
+
+void Evaluator::add(const EvalFrame& f) {
+  State& s = *state_;
+  ++s.frames;
+  const GtView ve = make_view(f, config_, false);
+  const bool has_rtk = f.rtk_target_xy.has_value() && ve.target >= 0;
+  const GtView vr = has_rtk ? make_view(f, config_, true) : GtView{};
+  if (ve.target >= 0) ++s.with_target;
+  Eigen::Vector2d rtk_err = Eigen::Vector2d::Zero();
+  if (has_rtk) {
+    ++s.with_rtk;
+    rtk_err = *f.rtk_target_xy - ve.boxes[ve.target].centre.head<2>();
+    s.rtk_dx.push_back(rtk_err.x());
+    s.rtk_dy.push_back(rtk_err.y());
+    s.rtk_h.push_back(rtk_err.norm());
+  }
+  static const DetectorFrame kNothing;
+  for (const auto& [name, df] : f.detections) {
+    DetAccum& a = s.det[name];
+    ++a.frames;
+    if (df.failed) {
+      ++a.failed;
+    } else {
+      a.frame_ms.push_back(df.frame_ms);
+      for (const StageTiming& st : df.timings) a.stage_ms[st.stage].push_back(st.ms);
+    }
+    const DetectorFrame& d = df.failed ? kNothing : df;
+    const Obstacle* oe = accumulate_gt(a.exact, ve, d, f.phase, config_);
+    const Obstacle* orr = has_rtk ? accumulate_gt(a.rtk, vr, d, f.phase, config_) : nullptr;
+    if (has_rtk && oe && ve.target_counted) {
+      const Eigen::Vector2d dme = oe->centre.head<2>() - ve.boxes[ve.target].centre.head<2>();
+      a.dme_x.push_back(dme.x());
+      a.dme_y.push_back(dme.y());
+      a.rme_x.push_back(rtk_err.x());
+      a.rme_y.push_back(rtk_err.y());
+      a.dmr_x.push_back(dme.x() - rtk_err.x());
+      a.dmr_y.push_back(dme.y() - rtk_err.y());
+    }
+    FrameRow row = make_row(f, name, df, ve, oe, orr);
+    rows_.push_back(std::move(row));
+  }
+}
+
+RunMetrics Evaluator::metrics() const {
+  const State& s = *state_;
+  RunMetrics m;
+  m.config = config_;
+  m.frames = s.frames;
+  m.frames_with_target = s.with_target;
+  m.frames_with_rtk = s.with_rtk;
+  m.rtk_minus_exact_x = offset_stats(s.rtk_dx);
+  m.rtk_minus_exact_y = offset_stats(s.rtk_dy);
+  m.rtk_horizontal_rms_m = rms_of(s.rtk_h);
+  for (const auto& [name, a] : s.det) {
+    DetectorMetrics& d = m.detectors[name];
+    d.frames = a.frames;
+    d.failed_frames = a.failed;
+    d.exact = summarise(a.exact, config_);
+    d.rtk = summarise(a.rtk, config_);
+    d.frame_ms = latency_stats(a.frame_ms);
+    for (const auto& [stage, v] : a.stage_ms) d.stage_ms[stage] = latency_stats(v);
+    RtkDecomposition& r = d.rtk_decomposition;
+    r.det_minus_exact_x = offset_stats(a.dme_x);
+    r.det_minus_exact_y = offset_stats(a.dme_y);
+    r.rtk_minus_exact_x = offset_stats(a.rme_x);
+    r.rtk_minus_exact_y = offset_stats(a.rme_y);
+    r.det_minus_rtk_x = offset_stats(a.dmr_x);
+    r.det_minus_rtk_y = offset_stats(a.dmr_y);
+  }
+  return m;
+}
+
+}  // namespace lb::eval

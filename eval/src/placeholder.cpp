@@ -1,2 +1,0 @@
-// Placeholder translation unit until the eval library has sources.
-namespace lb {}

@@ -1,0 +1,150 @@
+// results.json and report_data.json (docs/evaluation.md lists every key).
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <lb/core/atomic_file.hpp>
+#include <lb/core/error.hpp>
+#include <lb/eval/results.hpp>
+#include <sstream>
+
+namespace lb::eval {
+
+using nlohmann::json;
+
+namespace {
+
+// JSON has no NaN: no data (or a non-finite value) is null.
+json num(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return nullptr;
+  return *v;
+}
+
+json offset_json(const OffsetStats& s, const std::string& unit) {
+  return {{"mean_offset_" + unit, num(s.mean)},
+          {"std_" + unit, num(s.std)},
+          {"rms_" + unit, num(s.rms)},
+          {"n", s.n}};
+}
+
+json size_json(const SizeStats& s) {
+  return {{"mean_m", num(s.mean_m)}, {"std_m", num(s.std_m)}, {"n", s.n}};
+}
+
+json latency_json(const LatencyStats& s) {
+  return {
+      {"median", num(s.median_ms)}, {"p95", num(s.p95_ms)}, {"mean", num(s.mean_ms)}, {"n", s.n}};
+}
+
+json target_json(const TargetMetrics& t) {
+  return {{"frames", t.frames},
+          {"detected", t.detected},
+          {"availability", num(t.availability)},
+          {"x_loc", offset_json(t.x_loc, "m")},
+          {"y_loc", offset_json(t.y_loc, "m")},
+          {"length", size_json(t.length)},
+          {"width", size_json(t.width)}};
+}
+
+json gt_json(const GtMetrics& g, const DetectorMetrics& d) {
+  json j = target_json(g.target);
+  json by_phase = json::object(), avail = json::object();
+  for (const auto& [phase, t] : g.by_phase) {
+    by_phase[phase] = target_json(t);
+    avail[phase] = num(t.availability);
+  }
+  j["availability_by_phase"] = avail;
+  j["by_phase"] = by_phase;
+  json bins = json::array();
+  for (const RangeBinMetrics& b : g.by_range) {
+    json e = target_json(b.m);
+    e["min_m"] = b.min_m;
+    e["max_m"] = b.max_m;
+    bins.push_back(e);
+  }
+  j["by_range"] = bins;
+  j["hits"] = g.hits;
+  j["misses"] = g.misses;
+  j["false_positives"] = g.false_positives;
+  j["precision"] = num(g.precision);
+  j["recall"] = num(g.recall);
+  json pr = json::object();
+  for (const PrMetrics& p : g.pr)
+    pr[p.criterion] = {{"tp", p.tp},
+                       {"fp", p.fp},
+                       {"fn", p.fn},
+                       {"precision", num(p.precision)},
+                       {"recall", num(p.recall)},
+                       {"ap", num(p.ap)}};
+  j["pr"] = pr;
+  j["yaw_error"] = offset_json(g.yaw_error_rad, "rad");
+  j["id_switches"] = g.id_switches;
+  j["frame_ms"] = latency_json(d.frame_ms);
+  json stages = json::object();
+  for (const auto& [stage, s] : d.stage_ms) stages[stage] = latency_json(s);
+  j["stage_ms"] = stages;
+  return j;
+}
+
+json decomposition_json(const RtkDecomposition& r) {
+  return {
+      {"det_minus_exact",
+       {{"x", offset_json(r.det_minus_exact_x, "m")},
+        {"y", offset_json(r.det_minus_exact_y, "m")}}},
+      {"rtk_minus_exact",
+       {{"x", offset_json(r.rtk_minus_exact_x, "m")},
+        {"y", offset_json(r.rtk_minus_exact_y, "m")}}},
+      {"det_minus_rtk",
+       {{"x", offset_json(r.det_minus_rtk_x, "m")}, {"y", offset_json(r.det_minus_rtk_y, "m")}}}};
+}
+
+json config_json(const MetricsConfig& c) {
+  json crit = json::array();
+  for (const MatchCriterion& k : c.pr_criteria) crit.push_back(k.name());
+  return {{"gate_m", c.gate_m},
+          {"range_bins_m", c.range_bins_m},
+          {"target_min_points", c.target_min_points},
+          {"actor_min_points", c.actor_min_points},
+          {"pr_criteria", crit}};
+}
+
+}  // namespace
+
+json to_json(const RunMetrics& m) {
+  json dets = json::object();
+  for (const auto& [name, d] : m.detectors)
+    dets[name] = {{"exact", gt_json(d.exact, d)},
+                  {"rtk", gt_json(d.rtk, d)},
+                  {"frames", d.frames},
+                  {"failed_frames", d.failed_frames},
+                  {"rtk_decomposition", decomposition_json(d.rtk_decomposition)}};
+  return {{"frames", m.frames},
+          {"frames_with_target", m.frames_with_target},
+          {"frames_with_rtk", m.frames_with_rtk},
+          {"rtk_error",
+           {{"x", offset_json(m.rtk_minus_exact_x, "m")},
+            {"y", offset_json(m.rtk_minus_exact_y, "m")},
+            {"horizontal_rms_m", num(m.rtk_horizontal_rms_m)}}},
+          {"config", config_json(m.config)},
+          {"detectors", dets}};
+}
+
+void write_results_json(const std::filesystem::path& file, const RunMetrics& m) {
+  write_file_atomic(file, to_json(m).dump(2) + "\n");
+}
+
+json read_json_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw RuntimeError("cannot read " + file.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    const std::size_t at = std::min<std::size_t>(e.byte, text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+    throw ConfigError(file.string(), line, "", std::string("invalid JSON: ") + e.what());
+  }
+}
+
+}  // namespace lb::eval

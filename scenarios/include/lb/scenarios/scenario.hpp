@@ -1,0 +1,42 @@
+#pragma once
+// A scenario: where and how long to drive, who drives how, which sensors and detectors run,
+// what is written and what is asserted. Filled and validated by load_scenario_file().
+#include <cstdint>
+#include <lb/sim/traffic.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lb {
+
+enum class FrameFormat { kNone, kPcd, kBin, kPcap };
+
+struct OutputConfig {
+  FrameFormat frames = FrameFormat::kNone;  // write every LiDAR frame in this format
+  bool gt = true;                           // gt.csv
+  bool gnss = true;                         // gnss.csv, gnss.nmea
+  bool report = true;                       // report.html
+};
+
+struct DetectorSpec {
+  std::string name;                           // registry name, e.g. "geometric"
+  std::map<std::string, std::string> params;  // detector parameters (validated by the factory)
+};
+
+struct ScenarioConfig {
+  std::string name = "scenario";  // run name: out/<name>/ by default
+  std::string file;               // where it was loaded from ("" when built in code)
+  std::string track = "monza";    // track name (sim/tracks/NAME.yaml) or path
+  double start_s_m = 0.0;         // arc length where the ego's centre starts [m]
+  double duration_s = 30.0;       // simulated time [s]
+  std::uint64_t seed = 1;         // every random draw derives from it
+  TrafficConfig traffic;          // SUMO step, lane-change duration, speed profile
+  std::vector<VehicleSpec> vehicles;  // start_s_m absolute (start + the vehicle's offset)
+  std::string ego = "ego";            // the vehicle carrying the sensors
+  std::string target = "van";         // the vehicle the paper's metrics score
+  bool lidar_enabled = false;         // a `sensors.lidar` block is present
+  std::vector<DetectorSpec> detectors;
+  OutputConfig outputs;
+};
+
+}  // namespace lb

@@ -1,0 +1,28 @@
+# The paper's run: from the Lesmo 2 exit through Serraglio, Ascari and Parabolica, with plain
+# following, the ego overtaking the van (swap 1), the ego leading, the van overtaking the ego
+# (swap 2), and the ego following the van through Parabolica.
+name: monza_serraglio_parabolica
+track: monza
+start: {section: Serraglio}
+duration_s: 170
+step_s: 0.05
+seed: 2024
+ego: ego
+target: van
+vehicles:
+  - name: ego
+    type: quadricycle
+    start: {offset_m: 0, lane: 0, speed_mps: 14}
+    behaviours:
+      - {at: {t_s: 0}, do: follow, target: van, time_gap_s: 1.5}
+      - {at: {t_s: 22}, do: overtake, target: van, side: left, speed_delta_mps: 6, clearance_m: 12,
+         speed_mps: 16}
+      - {at: {s_m: 4400}, do: let_overtake, target: van, speed_mps: 11}
+      - {at: {gap_above_m: 15}, do: follow, target: van, time_gap_s: 1.5}
+  - name: van
+    type: van
+    start: {offset_m: 30, lane: 0, speed_mps: 14}
+    behaviours:
+      - {at: {t_s: 0}, do: cruise, speed_mps: 13}
+      - {at: {s_m: 4300}, do: overtake, target: ego, side: left, speed_delta_mps: 6, clearance_m: 12,
+         speed_mps: 14}

@@ -1,0 +1,124 @@
+#include <chrono>
+#include <cstdio>
+#include <lb/core/atomic_file.hpp>
+#include <lb/core/error.hpp>
+#include <lb/core/pose.hpp>
+#include <lb/scenarios/phases.hpp>
+#include <lb/scenarios/progress.hpp>
+#include <lb/scenarios/run_folder.hpp>
+#include <lb/scenarios/runner.hpp>
+#include <lb/scenarios/track_yaml.hpp>
+#include <lb/sim/sumo_net.hpp>
+#include <lb/sim/traffic.hpp>
+#include <memory>
+
+namespace lb {
+namespace {
+
+// Fixed-precision CSV rows, so the same run gives byte-identical files.
+class CsvFile {
+ public:
+  CsvFile(const std::filesystem::path& path, const char* header) : out_(path) {
+    out_.stream() << header << '\n';
+  }
+  template <class... A>
+  void row(const char* fmt, A... args) {
+    char buf[512];
+    const int n = std::snprintf(buf, sizeof buf, fmt, args...);
+    out_.stream().write(buf, n);
+  }
+  void commit() { out_.commit(); }
+
+ private:
+  AtomicOfstream out_;
+};
+
+class Run {
+ public:
+  Run(const ScenarioConfig& cfg, const RunOptions& opt)
+      : cfg_(cfg),
+        track_(load_track(cfg.track)),
+        folder_(opt.out_dir, {{"scenario", cfg.name}, {"seed", cfg.seed}, {"version", "0.1.0"}}),
+        trajectories_(folder_.path("trajectories.csv"),
+                      "t_s,vehicle,x_m,y_m,z_m,yaw_rad,speed_mps,lane,s_m"),
+        phases_(folder_.path("phases.csv"), "t_s,phase"),
+        progress_(cfg.name, cfg.duration_s, "sim s", opt.progress) {
+    const SumoNet net = build_sumo_net(track_, (opt.out_dir / "sumo").string());
+    traffic_ = std::make_unique<Traffic>(track_, NetworkRef{net.net_file, net.edge_ids, net.edge_start_s_m},
+                                         cfg.traffic, cfg.vehicles);
+    for (size_t i = 0; i < cfg.vehicles.size(); ++i) {
+      if (cfg.vehicles[i].name == cfg.ego) ego_ = i;
+      if (cfg.vehicles[i].name == cfg.target) target_ = i;
+    }
+  }
+
+  RunSummary run() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    record();  // the state after insertion
+    while (traffic_->time_s() + 1e-9 < cfg_.duration_s) {
+      tick();
+      progress_.update(traffic_->time_s());
+    }
+    progress_.finish();
+    trajectories_.commit();
+    phases_.commit();
+    RunSummary s;
+    s.out_dir = folder_.dir();
+    s.sim_time_s = traffic_->time_s();
+    s.ticks = ticks_;
+    s.order_swaps = count_order_swaps(gaps_m_);
+    s.collisions = traffic_->collisions().size();
+    s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    folder_.update_info({{"sim_time_s", s.sim_time_s},
+                         {"ticks", s.ticks},
+                         {"order_swaps", s.order_swaps},
+                         {"collisions", s.collisions}});
+    folder_.mark_complete();
+    return s;
+  }
+
+ private:
+  void tick() {
+    // 1. SUMO step: every actor's exact state at the new time.
+    traffic_->step();
+    ++ticks_;
+    // 2-5. World poses, sensors, detectors and evaluation hooks attach here.
+    record();
+  }
+
+  void record() {
+    const double t = traffic_->time_s();
+    for (const ActorState& a : traffic_->states()) {
+      const Eigen::Vector3d p = a.T_world_vehicle.translation();
+      trajectories_.row("%.3f,%s,%.4f,%.4f,%.4f,%.6f,%.4f,%d,%.3f\n", t, a.name.c_str(), p.x(),
+                        p.y(), p.z(), yaw_of(a.T_world_vehicle), a.speed_mps, a.lane, a.s_m);
+    }
+    if (ego_ == target_) return;
+    const ActorState& ego = traffic_->states()[ego_];
+    const ActorState& target = traffic_->states()[target_];
+    phases_.row("%.3f,%s\n", t, to_string(classify_phase(track_, ego, target)));
+    gaps_m_.push_back(along_track_gap_m(track_, ego, target));
+  }
+
+  const ScenarioConfig& cfg_;
+  Track track_;
+  RunFolder folder_;
+  CsvFile trajectories_;
+  CsvFile phases_;
+  Progress progress_;
+  std::unique_ptr<Traffic> traffic_;
+  size_t ego_ = 0, target_ = 0;
+  int ticks_ = 0;
+  std::vector<double> gaps_m_;
+};
+
+}  // namespace
+
+RunSummary run_scenario(const ScenarioConfig& cfg, const RunOptions& options) {
+  RunOptions opt = options;
+  if (opt.out_dir.empty()) opt.out_dir = std::filesystem::path("out") / cfg.name;
+  Run run(cfg, opt);
+  return run.run();
+}
+
+}  // namespace lb

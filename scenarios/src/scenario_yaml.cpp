@@ -1,0 +1,203 @@
+#include <lb/scenarios/scenario_yaml.hpp>
+#include <lb/scenarios/track_yaml.hpp>
+#include <lb/scenarios/yaml_fields.hpp>
+#include <set>
+#include <stdexcept>
+
+namespace lb {
+namespace {
+
+BehaviourKind parse_kind(const Fields& f, const std::string& text) {
+  static const std::map<std::string, BehaviourKind> kinds = {
+      {"cruise", BehaviourKind::kCruise},           {"follow", BehaviourKind::kFollow},
+      {"overtake", BehaviourKind::kOvertake},       {"let_overtake", BehaviourKind::kLetOvertake},
+      {"side_by_side", BehaviourKind::kSideBySide}, {"change_lane", BehaviourKind::kChangeLane}};
+  const auto it = kinds.find(text);
+  if (it == kinds.end())
+    f.fail("do", "unknown behaviour '" + text +
+                     "' (cruise, follow, overtake, let_overtake, side_by_side, change_lane)");
+  return it->second;
+}
+
+Trigger read_trigger(const Fields& at) {
+  static const std::pair<const char*, Trigger::Kind> keys[] = {
+      {"t_s", Trigger::Kind::kTime},
+      {"s_m", Trigger::Kind::kArcLength},
+      {"gap_below_m", Trigger::Kind::kGapBelow},
+      {"gap_above_m", Trigger::Kind::kGapAbove}};
+  Trigger t;
+  int found = 0;
+  for (const auto& [key, kind] : keys) {
+    if (!at.has(key)) continue;
+    at.opt(key, t.value);
+    t.kind = kind;
+    ++found;
+  }
+  at.finish();
+  if (found != 1) at.fail("", "needs exactly one of t_s, s_m, gap_below_m, gap_above_m");
+  if (t.kind == Trigger::Kind::kTime && t.value < 0) at.fail("t_s", "must not be negative");
+  return t;
+}
+
+BehaviourStep read_step(const Fields& f, int lane_count) {
+  BehaviourStep b;
+  b.at = read_trigger(f.child("at"));
+  std::string kind, side = "left";
+  f.req("do", kind).opt("target", b.target).opt("speed_mps", b.speed_mps);
+  b.kind = parse_kind(f, kind);
+  f.opt("time_gap_s", b.time_gap_s).opt("distance_gap_m", b.distance_gap_m).opt("side", side);
+  f.opt("speed_delta_mps", b.speed_delta_mps).opt("clearance_m", b.clearance_m).opt("lane", b.lane);
+  f.finish();
+  if (side != "left" && side != "right") f.fail("side", "must be left or right");
+  b.side = side == "left" ? +1 : -1;
+  if (b.speed_mps < 0) f.fail("speed_mps", "must not be negative");
+  if (b.time_gap_s < 0) f.fail("time_gap_s", "must not be negative");
+  if (b.distance_gap_m < 0) f.fail("distance_gap_m", "must not be negative");
+  if (b.lane >= lane_count) f.fail("lane", "the track has " + std::to_string(lane_count) + " lanes");
+  const bool needs_target = b.kind == BehaviourKind::kFollow || b.kind == BehaviourKind::kOvertake ||
+                            b.kind == BehaviourKind::kSideBySide ||
+                            b.kind == BehaviourKind::kLetOvertake;
+  if (needs_target && b.target.empty()) f.fail("target", "missing (behaviour '" + kind + "')");
+  return b;
+}
+
+VehicleSpec read_vehicle(const Fields& f, const ScenarioConfig& cfg, const Track& track) {
+  VehicleSpec v;
+  std::string type = "van";
+  f.req("name", v.name).opt("type", type);
+  try {
+    v.type = vehicle_type_preset(type);
+  } catch (const std::invalid_argument& e) {
+    f.fail("type", e.what());
+  }
+  f.opt("length_m", v.type.length_m).opt("width_m", v.type.width_m).opt("height_m", v.type.height_m);
+  f.opt("max_speed_mps", v.type.max_speed_mps).opt("accel_mps2", v.type.accel_mps2);
+  f.opt("decel_mps2", v.type.decel_mps2);
+  for (const char* k : {"length_m", "width_m", "height_m", "max_speed_mps", "accel_mps2", "decel_mps2"}) {
+    double x = 0;
+    f.opt(k, x);
+    if (f.has(k) && !(x > 0)) f.fail(k, "must be positive");
+  }
+  double offset_m = 0.0;
+  if (f.has("start")) {
+    const Fields s = f.child("start");
+    s.opt("offset_m", offset_m).opt("lane", v.start_lane).opt("speed_mps", v.start_speed_mps);
+    s.finish();
+    if (v.start_lane < 0 || v.start_lane >= track.description().lane_count)
+      s.fail("lane", "must be in [0, " + std::to_string(track.description().lane_count - 1) + "]");
+    if (v.start_speed_mps < 0) s.fail("speed_mps", "must not be negative");
+  }
+  v.start_s_m = wrap_s(cfg.start_s_m + offset_m, track.length_m());
+  const YAML::Node steps = f.node("behaviours");
+  if (steps && !steps.IsSequence()) f.fail("behaviours", "expected a list");
+  for (size_t i = 0; steps && i < steps.size(); ++i)
+    v.timeline.push_back(read_step(
+        Fields(steps[i], f.file(), f.field("behaviours") + "[" + std::to_string(i) + "]"),
+        track.description().lane_count));
+  f.finish();
+  return v;
+}
+
+void read_start(const Fields& f, ScenarioConfig& cfg, const Track& track) {
+  if (!f.has("start")) return;
+  const Fields s = f.child("start");
+  std::string section;
+  double offset_m = 0.0, s_m = 0.0;
+  s.opt("section", section).opt("s_m", s_m).opt("offset_m", offset_m);
+  s.finish();
+  if (!section.empty()) {
+    const TrackSection* sec = track.find_section(section);
+    if (!sec) s.fail("section", "no section '" + section + "' on track '" + cfg.track + "'");
+    s_m = sec->s_from_m;
+  }
+  if (s_m < 0 || s_m >= track.length_m()) s.fail("s_m", "outside the lap [0, length)");
+  cfg.start_s_m = wrap_s(s_m + offset_m, track.length_m());
+}
+
+void read_detectors(const Fields& f, ScenarioConfig& cfg) {
+  const YAML::Node list = f.node("detectors");
+  if (!list) return;
+  if (!list.IsSequence()) f.fail("detectors", "expected a list");
+  for (size_t i = 0; i < list.size(); ++i) {
+    DetectorSpec d;
+    if (list[i].IsScalar()) {
+      d.name = list[i].as<std::string>();
+    } else {
+      const Fields df(list[i], f.file(), "detectors[" + std::to_string(i) + "]");
+      df.req("name", d.name);
+      const YAML::Node params = df.node("params");
+      if (params && !params.IsMap()) df.fail("params", "expected a mapping");
+      for (auto it = params.begin(); params && it != params.end(); ++it) {
+        if (!it->second.IsScalar()) df.fail("params." + it->first.as<std::string>(), "expected a scalar");
+        d.params[it->first.as<std::string>()] = it->second.as<std::string>();
+      }
+      df.finish();
+    }
+    cfg.detectors.push_back(d);
+  }
+}
+
+void read_outputs(const Fields& f, ScenarioConfig& cfg) {
+  if (!f.has("outputs")) return;
+  const Fields o = f.child("outputs");
+  std::string frames = "none";
+  o.opt("frames", frames).opt("gt", cfg.outputs.gt).opt("gnss", cfg.outputs.gnss);
+  o.opt("report", cfg.outputs.report);
+  o.finish();
+  static const std::map<std::string, FrameFormat> formats = {
+      {"none", FrameFormat::kNone}, {"pcd", FrameFormat::kPcd}, {"bin", FrameFormat::kBin},
+      {"pcap", FrameFormat::kPcap}};
+  const auto it = formats.find(frames);
+  if (it == formats.end()) o.fail("frames", "must be none, pcd, bin or pcap");
+  cfg.outputs.frames = it->second;
+}
+
+void check_references(const Fields& f, const ScenarioConfig& cfg) {
+  std::set<std::string> names;
+  for (const auto& v : cfg.vehicles)
+    if (!names.insert(v.name).second) f.fail("vehicles", "duplicate vehicle name '" + v.name + "'");
+  for (const auto& v : cfg.vehicles)
+    for (const auto& b : v.timeline)
+      if (!b.target.empty() && (!names.count(b.target) || b.target == v.name))
+        f.fail("vehicles", "vehicle '" + v.name + "': behaviour target '" + b.target +
+                               "' is not another vehicle");
+  if (!names.count(cfg.ego)) f.fail("ego", "no vehicle named '" + cfg.ego + "'");
+  if (!names.count(cfg.target)) f.fail("target", "no vehicle named '" + cfg.target + "'");
+}
+
+}  // namespace
+
+ScenarioConfig load_scenario_file(const std::string& path) {
+  const Fields f(load_yaml_file(path), path);
+  ScenarioConfig cfg;
+  cfg.file = path;
+  f.opt("name", cfg.name).opt("track", cfg.track).opt("duration_s", cfg.duration_s);
+  f.opt("step_s", cfg.traffic.step_s).opt("seed", cfg.seed);
+  f.opt("lane_change_duration_s", cfg.traffic.lane_change_duration_s);
+  f.opt("lateral_accel_mps2", cfg.traffic.profile.lateral_accel_mps2);
+  f.opt("ego", cfg.ego).opt("target", cfg.target);
+  if (!(cfg.duration_s > 0)) f.fail("duration_s", "must be positive");
+  if (!(cfg.traffic.step_s > 0 && cfg.traffic.step_s <= 1.0)) f.fail("step_s", "must be in (0, 1]");
+  if (!(cfg.traffic.lane_change_duration_s > 0)) f.fail("lane_change_duration_s", "must be positive");
+  cfg.traffic.seed = cfg.seed;
+  const Track track(load_track_file(default_track_path(cfg.track)));
+  read_start(f, cfg, track);
+  const YAML::Node vs = f.node("vehicles");
+  if (!vs || !vs.IsSequence() || vs.size() == 0) f.fail("vehicles", "expected a non-empty list");
+  for (size_t i = 0; i < vs.size(); ++i)
+    cfg.vehicles.push_back(read_vehicle(Fields(vs[i], path, "vehicles[" + std::to_string(i) + "]"),
+                                        cfg, track));
+  read_detectors(f, cfg);
+  read_outputs(f, cfg);
+  f.node("sensors");     // read by the sensor loaders (added with the sensors)
+  f.node("assertions");  // read by the assertion loader (scenario CI)
+  f.finish();
+  check_references(f, cfg);
+  return cfg;
+}
+
+std::string default_scenario_path() {
+  return std::string(LB_SOURCE_DIR) + "/scenarios/monza_serraglio_parabolica.yaml";
+}
+
+}  // namespace lb

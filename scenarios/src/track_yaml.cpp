@@ -1,0 +1,121 @@
+// Track description loader: YAML -> TrackDescription, every field checked through Fields.
+#include <filesystem>
+#include <lb/scenarios/track_yaml.hpp>
+#include <lb/scenarios/yaml_fields.hpp>
+
+namespace lb {
+namespace {
+
+std::vector<Eigen::Vector2d> read_polyline(const Fields& f) {
+  const YAML::Node n = f.node("polyline");
+  if (!n || n.IsNull()) f.fail("polyline", "missing");
+  if (!n.IsSequence()) f.fail("polyline", "expected a list of [x_m, y_m] points");
+  if (n.size() < 4) f.fail("polyline", "needs at least 4 points, has " + std::to_string(n.size()));
+  std::vector<Eigen::Vector2d> pts;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const YAML::Node p = n[i];
+    const std::string field = f.field("polyline") + "[" + std::to_string(i) + "]";
+    if (!p.IsSequence() || p.size() != 2)
+      throw ConfigError(f.file(), yaml_line(p), field, "expected [x_m, y_m]");
+    try {
+      pts.emplace_back(p[0].as<double>(), p[1].as<double>());
+    } catch (const YAML::Exception&) {
+      throw ConfigError(f.file(), yaml_line(p), field, "wrong type (expected two numbers)");
+    }
+    if (!pts.back().allFinite()) throw ConfigError(f.file(), yaml_line(p), field, "not finite");
+    if (i > 0 && (pts[i] - pts[i - 1]).norm() < 1e-6)
+      throw ConfigError(f.file(), yaml_line(p), field, "duplicate of the previous point");
+  }
+  if ((pts.back() - pts.front()).norm() < 1e-6)
+    throw ConfigError(f.file(), yaml_line(n[n.size() - 1]),
+                      f.field("polyline") + "[" + std::to_string(n.size() - 1) + "]",
+                      "repeats the first point (the loop closes implicitly)");
+  return pts;
+}
+
+GeoOrigin read_origin(const Fields& parent) {
+  Fields f = parent.child("origin");
+  GeoOrigin o;
+  f.req("utm_zone", o.utm_zone).opt("northern", o.northern);
+  f.req("easting_m", o.easting_m).req("northing_m", o.northing_m).opt("height_m", o.height_m);
+  f.check_range("utm_zone", o.utm_zone, 1, 60);
+  f.finish();
+  return o;
+}
+
+std::vector<TrackSection> read_sections(const Fields& f, double length_m) {
+  std::vector<TrackSection> out;
+  const YAML::Node n = f.node("sections");
+  if (!n || n.IsNull()) return out;
+  if (!n.IsSequence()) f.fail("sections", "expected a list of {name, s_from_m, s_to_m}");
+  for (size_t i = 0; i < n.size(); ++i) {
+    Fields sf(n[i], f.file(), f.field("sections") + "[" + std::to_string(i) + "]");
+    TrackSection sec;
+    sf.req("name", sec.name).req("s_from_m", sec.s_from_m).req("s_to_m", sec.s_to_m);
+    sf.check_range("s_from_m", sec.s_from_m, 0.0, length_m);
+    sf.check_range("s_to_m", sec.s_to_m, 0.0, length_m);
+    if (!(sec.s_from_m < sec.s_to_m)) sf.fail("s_to_m", "must be greater than s_from_m");
+    sf.finish();
+    out.push_back(sec);
+  }
+  return out;
+}
+
+// Twice the signed area of the polygon (> 0 counter-clockwise).
+double signed_area2(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d& q = p[(i + 1) % p.size()];
+    a += p[i].x() * q.y() - p[i].y() * q.x();
+  }
+  return a;
+}
+
+}  // namespace
+
+TrackDescription load_track_file(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path);
+  if (!root || root.IsNull()) throw ConfigError(path, 1, "(top level)", "empty file");
+  Fields f(root, path);
+  TrackDescription d;
+  d.name = std::filesystem::path(path).stem().string();
+  std::string direction;
+  f.opt("name", d.name).opt("direction", direction);
+  f.opt("lane_count", d.lane_count).opt("lane_width_m", d.lane_width_m);
+  f.opt("verge_left_m", d.verge_left_m).opt("verge_right_m", d.verge_right_m);
+  f.opt("runoff_left_m", d.runoff_left_m).opt("runoff_right_m", d.runoff_right_m);
+  f.opt("barrier_offset_m", d.barrier_offset_m);
+  if (d.lane_count < 1) f.fail("lane_count", "must be at least 1");
+  f.check_positive("lane_width_m", d.lane_width_m);
+  for (const char* k :
+       {"verge_left_m", "verge_right_m", "runoff_left_m", "runoff_right_m", "barrier_offset_m"}) {
+    double v = 0.0;
+    f.opt(k, v);
+    if (!(v >= 0.0)) f.fail(k, "must not be negative");
+  }
+  d.polyline = read_polyline(f);
+  if (!direction.empty()) {
+    if (direction != "clockwise" && direction != "counter-clockwise")
+      f.fail("direction", "must be \"clockwise\" or \"counter-clockwise\"");
+    if ((signed_area2(d.polyline) < 0.0) != (direction == "clockwise"))
+      f.fail("direction", "the polyline runs the other way");
+  }
+  d.origin = read_origin(f);
+  d.sections = read_sections(f, Track(d).length_m());
+  f.finish();
+  return d;
+}
+
+std::string default_track_path(const std::string& name_or_path) {
+  const std::filesystem::path p(name_or_path);
+  if (name_or_path.find('/') != std::string::npos || p.extension() == ".yaml" ||
+      p.extension() == ".yml")
+    return name_or_path;
+  return std::string(LB_SOURCE_DIR) + "/sim/tracks/" + name_or_path + ".yaml";
+}
+
+Track load_track(const std::string& name_or_path) {
+  return Track(load_track_file(default_track_path(name_or_path)));
+}
+
+}  // namespace lb

@@ -1,0 +1,20 @@
+#pragma once
+// Point-cloud files of LidarFrames: binary PCD (via PCL; fields x y z intensity ring time, plus
+// the ground-truth labels actor_id and material) and KITTI .bin (float32 x y z intensity).
+// Writers are atomic; readers throw ConfigError naming the file for malformed input.
+#include <filesystem>
+#include <lb/core/types.hpp>
+
+namespace lb {
+
+// Binary PCD readable by pcl_viewer. `time` is seconds since the sweep start.
+void write_pcd(const LidarFrame& frame, const std::filesystem::path& path);
+// Reads any PCD with x y z; intensity, ring, time, actor_id, material are optional (0 if absent).
+LidarFrame read_pcd(const std::filesystem::path& path);
+
+// KITTI velodyne format: 16 bytes per point, x y z [m] and intensity scaled to 0..1 (/255).
+void write_kitti_bin(const LidarFrame& frame, const std::filesystem::path& path);
+// Rejects a size that is not a multiple of 16 bytes; intensity back to 0..255.
+LidarFrame read_kitti_bin(const std::filesystem::path& path);
+
+}  // namespace lb

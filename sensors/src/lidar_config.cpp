@@ -1,0 +1,39 @@
+#include <lb/core/error.hpp>
+#include <lb/sensors/lidar_scanner.hpp>
+#include <string>
+
+namespace lb {
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& why) {
+  throw ConfigError("lidar config", 0, field, why);
+}
+
+}  // namespace
+
+void validate(const LidarConfig& c) {
+  const LidarSpec& s = c.spec;
+  if (s.lasers.empty()) bad("model", "the model '" + s.name + "' has no lasers");
+  if (!(c.rotation_hz >= s.rotation_hz_min && c.rotation_hz <= s.rotation_hz_max))
+    bad("rotation_hz", std::to_string(c.rotation_hz) + " Hz is outside the " + s.name + "'s " +
+                           std::to_string(s.rotation_hz_min) + ".." +
+                           std::to_string(s.rotation_hz_max) + " Hz");
+  if (!s.supports(c.return_mode))
+    bad("return_mode",
+        std::string("the ") + s.name + " has no '" + to_string(c.return_mode) + "' return mode");
+  if (c.noise_sigma_m() < 0.0) bad("range_noise_sigma_m", "must not be negative");
+  if (!(c.dropout_probability >= 0.0 && c.dropout_probability <= 1.0))
+    bad("dropout_probability", "must be in [0, 1]");
+  if (c.divergence_rays < 0 || c.divergence_rays > 64) bad("divergence_rays", "must be in [0, 64]");
+  if (c.min_return_power < 0.0) bad("min_return_power", "must not be negative");
+  if (c.mount.height_above_ground_m < 0.0)
+    bad("mount.height_above_ground_m", "must not be negative");
+  if (s.lasers_per_firing < 1) bad("lasers_per_firing", "must be at least 1");
+  if (!s.firing_order.empty() && s.firing_order.size() != s.lasers.size())
+    bad("firing_order", "must list every laser once");
+  for (int id : s.firing_order)
+    if (id < 0 || id >= s.laser_count()) bad("firing_order", "laser id out of range");
+  if (!(s.sequence_period_at(c.rotation_hz) > 0.0)) bad("sequence_period_s", "must be positive");
+}
+
+}  // namespace lb

@@ -1,0 +1,243 @@
+#include <algorithm>
+#include <cmath>
+#include <lb/core/error.hpp>
+#include <lb/sensors/lidar_returns.hpp>
+#include <lb/sensors/lidar_scanner.hpp>
+#include <random>
+
+namespace lb {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// One ray of every firing sequence (fixed for a scan): its laser, firing time and direction.
+struct RaySlot {
+  int laser = 0;
+  double dt_s = 0.0;  // firing time after the sequence start [s]
+  double cos_el = 1.0, sin_el = 0.0;
+  double cos_b = 1.0, sin_b = 0.0;  // spin angle after the sequence's (firing time + offsets)
+  double vertical_offset_m = 0.0;
+};
+
+// Ray slots laser by laser (a beam's sub-rays are contiguous, the central one first).
+std::vector<RaySlot> build_slots(const LidarConfig& c) {
+  const LidarSpec& s = c.spec;
+  const int subs = std::max(1, c.divergence_rays);
+  const double omega = 2.0 * M_PI * c.rotation_hz;
+  const double half_rad = 0.5 * s.beam_divergence_rad;
+  std::vector<RaySlot> slots;
+  for (int i = 0; i < s.laser_count(); ++i) {
+    const int laser = s.laser_at(i);
+    const LidarLaser& L = s.lasers[laser];
+    const double dt = (i / s.lasers_per_firing) * s.firing_period_s;
+    const double el0 = L.elevation_deg * kDegToRad;
+    for (int k = 0; k < subs; ++k) {
+      double d_el = 0.0, d_az = 0.0;
+      if (k > 0) {  // the other sub-rays on the rim of the divergence cone
+        const double a = 2.0 * M_PI * (k - 1) / (subs - 1);
+        d_el = half_rad * std::sin(a);
+        d_az = half_rad * std::cos(a) / std::max(0.1, std::cos(el0));
+      }
+      const double el = el0 + d_el, b = omega * dt + L.azimuth_offset_deg * kDegToRad + d_az;
+      slots.push_back(
+          {laser, dt, std::cos(el), std::sin(el), std::cos(b), std::sin(b), L.vertical_offset_m});
+    }
+  }
+  return slots;
+}
+
+// The sensor's motion over the sweep: linear in position, slerp in rotation (as lb::interpolate),
+// written as R(alpha) = R0 * AngleAxis(alpha * angle, axis) so per firing it costs little.
+struct SweepMotion {
+  Eigen::Matrix3d R0;
+  Eigen::Vector3d p0, p1, axis;
+  double angle = 0.0;
+
+  SweepMotion(const Pose& T0, const Pose& T1)
+      : R0(T0.linear()), p0(T0.translation()), p1(T1.translation()) {
+    const Eigen::AngleAxisd aa(Eigen::Matrix3d(T0.linear().transpose() * T1.linear()));
+    axis = aa.axis();
+    angle = aa.angle() > 1e-12 ? aa.angle() : 0.0;
+  }
+  Eigen::Matrix3d rotation(double alpha) const {
+    if (angle == 0.0) return R0;
+    return R0 * Eigen::AngleAxisd(alpha * angle, axis).toRotationMatrix();
+  }
+  Eigen::Vector3d position(double alpha) const { return (1.0 - alpha) * p0 + alpha * p1; }
+};
+
+std::mt19937_64 frame_rng(std::uint64_t seed, std::uint64_t frame_index) {
+  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(frame_index),
+                    std::uint32_t(frame_index >> 32)};
+  return std::mt19937_64(seq);
+}
+
+// A ray of the sequence being cast, in the sensor frame at its firing time.
+struct SensorRay {
+  Eigen::Vector3d org_s, dir_s;  // sensor frame at the firing
+  Eigen::Vector3d org_w, dir_w;  // world (double: deskewing far from the origin)
+  double t_rel_s = 0.0;
+};
+
+// Everything one scan keeps between sequences (buffers reused, no allocation per sequence).
+struct ScanState {
+  const LidarConfig& cfg;
+  std::vector<RaySlot> slots;
+  std::vector<SensorRay> rays;
+  std::vector<CastRay> cast;
+  std::vector<CastHit> hits;
+  std::vector<detail::SubHit> sub_hits;
+  std::vector<detail::SelectedEcho> echoes;
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  Pose T_end_world = Pose::Identity();
+};
+
+// Noise, quantisation, range limits, thresholds and dropout on one selected echo.
+bool make_point(ScanState& st, const detail::SelectedEcho& se, const SensorRay& ray,
+                LidarPoint& p) {
+  const LidarConfig& c = st.cfg;
+  if (se.echo.power < c.min_return_power || se.echo.intensity < c.min_intensity) return false;
+  if (c.dropout_probability > 0.0 && st.uniform(st.rng) < c.dropout_probability) return false;
+  double r = se.echo.range_m;
+  const double sigma = c.noise_sigma_m();
+  if (sigma > 0.0) r += sigma * st.normal(st.rng);
+  const double res = c.spec.range_resolution_m;
+  if (res > 0.0) r = std::round(r / res) * res;
+  if (r < c.spec.min_range_m || r > c.spec.max_range_m) return false;
+  Eigen::Vector3d xyz = ray.org_s + r * ray.dir_s;
+  if (c.deskew) xyz = st.T_end_world * (ray.org_w + r * ray.dir_w);
+  p.x = float(xyz.x());
+  p.y = float(xyz.y());
+  p.z = float(xyz.z());
+  p.intensity = float(se.echo.intensity);
+  p.time_s = float(ray.t_rel_s);
+  p.return_index = se.return_index;
+  p.material = static_cast<std::uint8_t>(se.echo.label.material);
+  p.actor_id = se.echo.label.actor_id;
+  return true;
+}
+
+// Turns the cast sub-rays of one sequence into points, beam by beam.
+void collect_points(ScanState& st, LidarFrame& frame) {
+  const int subs = std::max(1, st.cfg.divergence_rays);
+  for (size_t b = 0; b < st.slots.size(); b += subs) {
+    st.sub_hits.clear();
+    for (int k = 0; k < subs; ++k) {
+      const CastHit& h = st.hits[b + k];
+      if (h.hit) st.sub_hits.push_back({h.range_m, h.cos_incidence, h.label});
+    }
+    if (st.sub_hits.empty()) continue;
+    detail::select_echoes(st.sub_hits, subs, st.cfg.return_mode, st.echoes);
+    for (const auto& se : st.echoes) {
+      LidarPoint p;
+      p.ring = static_cast<std::uint16_t>(st.slots[b].laser);
+      if (make_point(st, se, st.rays[b], p)) frame.points.push_back(p);
+    }
+  }
+}
+
+// Fills the rays of the sequence starting t_rel after the sweep start: sensor frame at each
+// firing, and world (the pose interpolated per firing) for Embree.
+void make_sequence_rays(ScanState& st, const SweepMotion& motion, double t_rel) {
+  const LidarSpec& spec = st.cfg.spec;
+  const double f = st.cfg.rotation_hz;
+  const double sign = spec.clockwise ? -1.0 : 1.0;  // spin angle -> angle CCW from +x
+  const float max_cast_m =
+      float(spec.max_range_m + 5.0 * st.cfg.noise_sigma_m() + spec.range_resolution_m);
+  const size_t n_rays = st.slots.size();
+  const double spin = 2.0 * M_PI * f * t_rel, cos_a = std::cos(spin), sin_a = std::sin(spin);
+  const double alpha_seq = t_rel * f;
+  const Eigen::Matrix3d R_seq = motion.rotation(alpha_seq);
+  for (size_t i = 0; i < n_rays; ++i) {
+    const RaySlot& s = st.slots[i];
+    const double cos_t = cos_a * s.cos_b - sin_a * s.sin_b;
+    const double sin_t = sign * (sin_a * s.cos_b + cos_a * s.sin_b);
+    SensorRay& r = st.rays[i];
+    r.t_rel_s = t_rel + s.dt_s;
+    r.org_s = Eigen::Vector3d(0.0, 0.0, s.vertical_offset_m);
+    r.dir_s = Eigen::Vector3d(s.cos_el * cos_t, s.cos_el * sin_t, s.sin_el);
+    // Rotation at the firing: R_seq * (I + delta [axis]x), exact to (delta)^2 ~ 1e-9 rad.
+    const double delta = s.dt_s * f * motion.angle;
+    const double alpha = std::min(1.0, r.t_rel_s * f);
+    if (delta == 0.0) {
+      r.dir_w = R_seq * r.dir_s;
+      r.org_w = motion.position(alpha) + R_seq * r.org_s;
+    } else {
+      r.dir_w = R_seq * (r.dir_s + delta * motion.axis.cross(r.dir_s));
+      r.org_w = motion.position(alpha) + R_seq * (r.org_s + delta * motion.axis.cross(r.org_s));
+    }
+    CastRay& c = st.cast[i];
+    c.origin_world = r.org_w.cast<float>();
+    c.dir_world = r.dir_w.cast<float>();
+    c.max_range_m = max_cast_m;
+    c.time = float(std::clamp(alpha, 0.0, 1.0));
+  }
+}
+
+}  // namespace
+
+SensorMount default_roof_mount() {
+  SensorMount m;
+  m.T_vehicle_sensor = Pose::Identity();
+  m.T_vehicle_sensor.translation() = Eigen::Vector3d(0.0, 0.0, 1.8);
+  m.height_above_ground_m = 1.8;
+  return m;
+}
+
+FiringGrid firing_grid(const LidarConfig& config, double t_start_s) {
+  FiringGrid g;
+  g.period_s = config.spec.sequence_period_at(config.rotation_hz);
+  const double t_end_s = t_start_s + 1.0 / config.rotation_hz;
+  g.first = static_cast<long long>(std::ceil(t_start_s / g.period_s - 1e-9));
+  g.end = static_cast<long long>(std::ceil(t_end_s / g.period_s - 1e-9));
+  return g;
+}
+
+std::vector<double> laser_firing_offsets_s(const LidarSpec& spec) {
+  std::vector<double> dt(spec.lasers.size(), 0.0);
+  for (int i = 0; i < spec.laser_count(); ++i)
+    dt[spec.laser_at(i)] = (i / spec.lasers_per_firing) * spec.firing_period_s;
+  return dt;
+}
+
+double firing_azimuth_rad(const LidarConfig& config, double t_since_sweep_start_s) {
+  return 2.0 * M_PI * config.rotation_hz * t_since_sweep_start_s;
+}
+
+LidarScanner::LidarScanner(LidarConfig config) : config_(std::move(config)) { validate(config_); }
+
+LidarFrame LidarScanner::scan(const EmbreeScene& scene, const Pose& T_world_sensor_start,
+                              const Pose& T_world_sensor_end, double t_start_s,
+                              std::uint64_t frame_index) const {
+  const LidarSpec& spec = config_.spec;
+  const double T = sweep_period_s();
+  LidarFrame frame;
+  frame.index = frame_index;
+  frame.t_start_s = t_start_s;
+  frame.t_end_s = t_start_s + T;
+  frame.T_world_sensor_start = T_world_sensor_start;
+  frame.T_world_sensor_end = T_world_sensor_end;
+  frame.mount = config_.mount;
+
+  ScanState st{
+      config_, build_slots(config_), {}, {}, {}, {}, {}, frame_rng(config_.seed, frame_index)};
+  st.T_end_world = T_world_sensor_end.inverse();
+  const size_t n_rays = st.slots.size();
+  st.rays.resize(n_rays);
+  st.cast.resize(n_rays);
+  st.hits.resize(n_rays);
+  const SweepMotion motion(T_world_sensor_start, T_world_sensor_end);
+  const FiringGrid grid = firing_grid(config_, t_start_s);
+  frame.points.reserve(size_t(grid.end - grid.first) * spec.lasers.size());
+  for (long long n = grid.first; n < grid.end; ++n) {
+    const double t_rel = double(n) * grid.period_s - t_start_s;
+    make_sequence_rays(st, motion, t_rel);
+    cast_rays(scene, config_.ray_path, st.cast.data(), int(n_rays), st.hits.data());
+    collect_points(st, frame);
+  }
+  return frame;
+}
+
+}  // namespace lb

@@ -1,0 +1,156 @@
+// The one file of sensors/ where PCL types appear: LidarFrame <-> PCD.
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cstring>
+#include <lb/core/atomic_file.hpp>
+#include <lb/core/error.hpp>
+#include <lb/sensors/cloud_io.hpp>
+
+namespace lb {
+namespace {
+
+// Reads one value of any PCD field type as a double.
+double field_value(const std::uint8_t* p, std::uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::INT8: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::UINT8:
+      return *p;
+    case pcl::PCLPointField::INT16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+  }
+}
+
+const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& c, const char* name) {
+  for (const auto& f : c.fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+// Packed binary layout, Velodyne-driver names (x y z intensity ring time) plus the labels.
+pcl::PCLPointCloud2 to_blob(const LidarFrame& frame) {
+  pcl::PCLPointCloud2 blob;
+  struct F {
+    const char* name;
+    std::uint8_t type;
+    std::uint32_t size;
+  };
+  const F fields[] = {
+      {"x", pcl::PCLPointField::FLOAT32, 4},       {"y", pcl::PCLPointField::FLOAT32, 4},
+      {"z", pcl::PCLPointField::FLOAT32, 4},       {"intensity", pcl::PCLPointField::FLOAT32, 4},
+      {"ring", pcl::PCLPointField::UINT16, 2},     {"time", pcl::PCLPointField::FLOAT32, 4},
+      {"actor_id", pcl::PCLPointField::UINT32, 4}, {"material", pcl::PCLPointField::UINT8, 1}};
+  std::uint32_t offset = 0;
+  for (const F& f : fields) {
+    pcl::PCLPointField pf;
+    pf.name = f.name;
+    pf.offset = offset;
+    pf.datatype = f.type;
+    pf.count = 1;
+    blob.fields.push_back(pf);
+    offset += f.size;
+  }
+  blob.point_step = offset;
+  blob.width = static_cast<std::uint32_t>(frame.points.size());
+  blob.height = 1;
+  blob.row_step = blob.point_step * blob.width;
+  blob.is_dense = true;
+  blob.data.resize(blob.row_step);
+  std::uint8_t* out = blob.data.data();
+  for (const LidarPoint& p : frame.points) {
+    const float xyzi[4] = {p.x, p.y, p.z, p.intensity};
+    std::memcpy(out, xyzi, 16);
+    std::memcpy(out + 16, &p.ring, 2);
+    std::memcpy(out + 18, &p.time_s, 4);
+    std::memcpy(out + 22, &p.actor_id, 4);
+    out[26] = p.material;
+    out += blob.point_step;
+  }
+  return blob;
+}
+
+}  // namespace
+
+void write_pcd(const LidarFrame& frame, const std::filesystem::path& path) {
+  const pcl::PCLPointCloud2 blob = to_blob(frame);
+  pcl::PCDWriter writer;
+  const std::string header =
+      writer.generateHeaderBinary(blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity());
+  AtomicOfstream out(path, true);
+  out.stream() << header << "DATA binary\n";
+  out.stream().write(reinterpret_cast<const char*>(blob.data.data()),
+                     static_cast<std::streamsize>(blob.data.size()));
+  out.commit();
+}
+
+LidarFrame read_pcd(const std::filesystem::path& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw ConfigError(path.string(), 0, "", "no such point-cloud file");
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  if (reader.read(path.string(), blob) < 0)
+    throw ConfigError(path.string(), 0, "", "not a readable PCD file (bad header or data)");
+  const pcl::PCLPointField* fx = find_field(blob, "x");
+  const pcl::PCLPointField* fy = find_field(blob, "y");
+  const pcl::PCLPointField* fz = find_field(blob, "z");
+  if (!fx || !fy || !fz) throw ConfigError(path.string(), 0, "FIELDS", "no x, y and z fields");
+  const pcl::PCLPointField* fi = find_field(blob, "intensity");
+  const pcl::PCLPointField* fr = find_field(blob, "ring");
+  const pcl::PCLPointField* ft = find_field(blob, "time");
+  const pcl::PCLPointField* fa = find_field(blob, "actor_id");
+  const pcl::PCLPointField* fm = find_field(blob, "material");
+  LidarFrame frame;
+  const std::size_t n = std::size_t(blob.width) * blob.height;
+  frame.points.reserve(n);
+  auto get = [&](const pcl::PCLPointField* f, const std::uint8_t* pt) {
+    return f ? field_value(pt + f->offset, f->datatype) : 0.0;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* pt = blob.data.data() + i * blob.point_step;
+    LidarPoint p;
+    p.x = float(get(fx, pt));
+    p.y = float(get(fy, pt));
+    p.z = float(get(fz, pt));
+    p.intensity = float(get(fi, pt));
+    p.ring = static_cast<std::uint16_t>(get(fr, pt));
+    p.time_s = float(get(ft, pt));
+    p.actor_id = static_cast<std::uint32_t>(get(fa, pt));
+    p.material = static_cast<std::uint8_t>(get(fm, pt));
+    frame.points.push_back(p);
+  }
+  return frame;
+}
+
+}  // namespace lb

@@ -1,2 +1,0 @@
-// Placeholder translation unit until the sensors library has sources.
-namespace lb {}

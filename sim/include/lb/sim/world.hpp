@@ -1,0 +1,85 @@
+#pragma once
+// The static world around a track, as one triangle mesh in the local world frame (x east,
+// y north, z up; the road surface is the plane z = 0). Generated from the Track alone:
+// road, markings, kerbs, verges, run-off, barriers, walls, poles, trees, signs, buildings and
+// the old banking's overpass. Deterministic: the only random draws (trees) use `seed`.
+// docs/world.md lists what is where and the materials.
+#include <cstdint>
+#include <lb/sim/mesh.hpp>
+#include <lb/sim/track.hpp>
+#include <vector>
+
+namespace lb {
+
+// A grandstand or building beside the track.
+struct BuildingSpec {
+  double s_from_m = 0.0;    // start along the track [m]
+  double s_to_m = 100.0;    // end along the track [m] (may wrap past the lap end)
+  int side = 1;             // +1 left of the driving direction, -1 right
+  double setback_m = 6.0;   // gap from the barrier's outer face [m]
+  double depth_m = 15.0;    // extent away from the track [m]
+  double height_m = 10.0;   // [m]
+  bool grandstand = false;  // stepped tiers rising away from the track, else a block
+};
+
+// Monza's: main grandstand and pit building on the main straight, Parabolica grandstand.
+std::vector<BuildingSpec> default_monza_buildings();
+
+struct WorldConfig {
+  std::uint64_t seed = 7;  // tree placement and sizes
+
+  // Sampling along s.
+  double ds_straight_m = 5.0;              // segment length on straights [m]
+  double ds_curve_m = 1.5;                 // segment length on curves [m]
+  double curve_curvature_1pm = 1.0 / 800;  // |curvature| from which ds_curve_m is used [1/m]
+
+  // Road surface and paint.
+  double marking_width_m = 0.12;    // edge lines and lane dividers [m]
+  double marking_height_m = 0.005;  // paint above the asphalt, so it is hit first [m]
+  double edge_line_inset_m = 0.15;  // edge line's outer side inside the road edge [m]
+  double dash_length_m = 3.0;       // lane divider dash [m]
+  double dash_gap_m = 9.0;          // gap between dashes [m]
+
+  // Kerbs: red/white stripes on both sides where |curvature| is high.
+  double kerb_curvature_1pm = 1.0 / 250;  // [1/m]
+  double kerb_width_m = 1.0;              // beyond the road edge [m]
+  double kerb_height_m = 0.05;            // outer edge above the road [m]
+  double kerb_stripe_m = 1.5;             // length of one colour stripe [m]
+
+  // Ground beyond the road (grass verge, run-off), slightly below the asphalt.
+  double ground_z_m = -0.02;                       // [m]
+  double corner_curvature_1pm = 1.0 / 400;         // full run-off from this |curvature| [1/m]
+  double corner_taper_m = 60.0;                    // run-off and barriers widen over this [m]
+  double asphalt_runoff_curvature_1pm = 1.0 / 40;  // tighter corners: asphalt run-off [1/m]
+  double outer_ground_m = 40.0;                    // grass beyond the wall [m]
+
+  // Barriers (metal guardrail on a solid base) and concrete walls further out.
+  double barrier_height_m = 1.0;         // [m]
+  double barrier_thickness_m = 0.3;      // [m]
+  double barrier_min_clearance_m = 1.5;  // from any road edge; closer segments are skipped [m]
+  double wall_gap_m = 6.0;               // wall's road face beyond the barrier's outer face [m]
+  double wall_height_m = 1.8;            // [m]
+  double wall_thickness_m = 0.4;         // [m]
+
+  // Roadside objects beyond the barriers.
+  double pole_spacing_m = 60.0;           // light/fence poles along each side [m]
+  double pole_height_m = 6.0;             // [m]
+  double tree_spacing_m = 14.0;           // mean gap between trees along each side [m]
+  double tree_band_m = 25.0;              // trees stand this far beyond the barrier [m]
+  double sign_curvature_1pm = 1.0 / 150;  // corners with braking boards [1/m]
+  double sign_min_straight_m = 250.0;     // boards only after a straight this long [m]
+  std::vector<double> sign_distances_m = {150.0, 100.0, 50.0};  // before the corner [m]
+
+  // The old banking's overpass across the Serraglio straight (a deck over the road).
+  bool overpass = true;
+  double overpass_s_from_m = 3597.0;  // [m]
+  double overpass_s_to_m = 3622.0;    // [m]
+  double overpass_clearance_m = 6.0;  // deck underside above the road [m]
+  double overpass_thickness_m = 1.0;  // [m]
+
+  std::vector<BuildingSpec> buildings = default_monza_buildings();
+};
+
+TriangleMesh build_world_mesh(const Track& track, const WorldConfig& config = {});
+
+}  // namespace lb

@@ -1,0 +1,7 @@
+name: pt
+origin: {utm_zone: 32, easting_m: 0, northing_m: 0}
+polyline:
+  - [0, 0]
+  - [100, 0]
+  - [100, fifty]
+  - [0, 50]

@@ -1,0 +1,6 @@
+name: zone
+origin:
+  utm_zone: 61
+  easting_m: 0
+  northing_m: 0
+polyline: [[0, 0], [100, 0], [100, 50], [0, 50]]

@@ -1,0 +1,5 @@
+name: neg
+lane_count: 2
+lane_width_m: -3.5
+origin: {utm_zone: 32, easting_m: 0, northing_m: 0}
+polyline: [[0, 0], [100, 0], [100, 50], [0, 50]]

@@ -1,0 +1,5 @@
+name: two
+origin: {utm_zone: 32, easting_m: 0, northing_m: 0}
+polyline:
+  - [0, 0]
+  - [10, 0]

@@ -1,0 +1,5 @@
+name: unk
+lane_count: 2
+lane_widht_m: 3.5
+origin: {utm_zone: 32, easting_m: 0, northing_m: 0}
+polyline: [[0, 0], [100, 0], [100, 50], [0, 50]]

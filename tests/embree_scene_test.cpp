@@ -1,0 +1,180 @@
+// The Embree scene with hand-made meshes: exact ranges, labels, instance moves and motion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <lb/core/error.hpp>
+#include <lb/core/pose.hpp>
+#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/vehicle_mesh.hpp>
+
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+using lb::Material;
+
+// A 100 x 100 m road quad at z = 0 and a 1 m high barrier face at y = 7 m (x in [-50, 50]).
+lb::TriangleMesh road_and_barrier() {
+  lb::TriangleMesh m;
+  m.add_quad(Vector3f(-50, -50, 0), Vector3f(50, -50, 0), Vector3f(50, 50, 0), Vector3f(-50, 50, 0),
+             Material::kAsphalt);
+  m.add_quad(Vector3f(-50, 7, 0), Vector3f(50, 7, 0), Vector3f(50, 7, 1), Vector3f(-50, 7, 1),
+             Material::kMetal);
+  return m;
+}
+
+class EmbreeSceneTest : public ::testing::Test {
+ protected:
+  std::shared_ptr<lb::EmbreeDevice> device = std::make_shared<lb::EmbreeDevice>();
+};
+
+TEST_F(EmbreeSceneTest, RayDownHitsRoadAtSensorHeight) {
+  lb::EmbreeScene scene(device, road_and_barrier());
+  const auto hit = scene.cast(Vector3d(3.0, -2.0, 1.8), Vector3d(0, 0, -1), 100.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range_m, 1.8, 1e-5);
+  EXPECT_EQ(hit->label.material, Material::kAsphalt);
+  EXPECT_EQ(hit->label.actor_id, 0u);
+  EXPECT_NEAR(hit->normal_world.z(), 1.0, 1e-6);  // facing the ray origin
+}
+
+TEST_F(EmbreeSceneTest, RaysThroughSharedEdgesNeverSlipThrough) {
+  // The quad's diagonal runs (-50,-50)-(50,50): rays straight down onto it, and onto its
+  // corners and outer edges, must all hit (watertight intersection).
+  lb::EmbreeScene scene(device, road_and_barrier());
+  for (double x = -49.75; x < 50.0; x += 0.5) {
+    const auto hit = scene.cast(Vector3d(x, x, 1.8), Vector3d(0, 0, -1), 10.0);
+    ASSERT_TRUE(hit.has_value()) << x;
+    EXPECT_NEAR(hit->range_m, 1.8, 1e-5);
+  }
+}
+
+TEST_F(EmbreeSceneTest, RayTowardBarrierHitsAtItsDistance) {
+  lb::EmbreeScene scene(device, road_and_barrier());
+  const auto hit = scene.cast(Vector3d(0.0, 0.0, 0.5), Vector3d(0, 1, 0), 100.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range_m, 7.0, 1e-5);
+  EXPECT_EQ(hit->label.material, Material::kMetal);
+  EXPECT_NEAR(hit->normal_world.y(), -1.0, 1e-6);
+  // At 45 degrees in the horizontal plane: 7 * sqrt(2).
+  const auto diag = scene.cast(Vector3d(0, 0, 0.5), Vector3d(1, 1, 0).normalized(), 100.0);
+  ASSERT_TRUE(diag.has_value());
+  EXPECT_NEAR(diag->range_m, 7.0 * std::sqrt(2.0), 1e-4);
+}
+
+TEST_F(EmbreeSceneTest, SkyAndRangeLimitMiss) {
+  lb::EmbreeScene scene(device, road_and_barrier());
+  EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.8), Vector3d(0, 0, 1), 100.0).has_value());
+  EXPECT_FALSE(scene.cast(Vector3d(0, 0, 0.5), Vector3d(0, 1, 0), 6.9).has_value());
+  EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.5), Vector3d(0, 1, 0), 100.0).has_value());  // over it
+}
+
+TEST_F(EmbreeSceneTest, EmptyWorldMissesEverything) {
+  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+  for (const Vector3d& d : {Vector3d(0, 0, -1), Vector3d(1, 0, 0), Vector3d(0, 0, 1)})
+    EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.8), d, 1000.0).has_value());
+  scene.add_actor(3, lb::TriangleMesh{});  // an empty actor is legal and invisible
+  scene.set_actor_pose(3, lb::planar_pose(5, 0, 0, 0));
+  scene.commit();
+  EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.0), Vector3d(1, 0, 0), 1000.0).has_value());
+}
+
+TEST_F(EmbreeSceneTest, VanInstanceIsLabelledAndMoves) {
+  lb::EmbreeScene scene(device, road_and_barrier());
+  const lb::VehicleDims van;  // 5.0 x 2.0 x 2.5
+  scene.add_actor(7, lb::make_van_mesh(van));
+  EXPECT_TRUE(scene.has_actor(7));
+  EXPECT_THROW(scene.add_actor(7, lb::make_van_mesh(van)), lb::RuntimeError);
+  // Van centre 20 m ahead, facing +x: its rear face (x = -L/2) is at x = 17.5.
+  scene.set_actor_pose(7, lb::planar_pose(20, 0, 0, 0));
+  scene.commit();
+  const Vector3d origin(0, 0.6, 1.2), ahead(1, 0, 0);
+  auto hit = scene.cast(origin, ahead, 100.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range_m, 17.5, 0.01);
+  EXPECT_EQ(hit->label.actor_id, 7u);
+  EXPECT_EQ(hit->label.material, Material::kVehicleBody);
+  EXPECT_NEAR(hit->normal_world.x(), -1.0, 1e-5);
+  // Moved 10 m to the left (+y): the same ray misses, a ray 10 m further left hits.
+  scene.set_actor_pose(7, lb::planar_pose(20, 10, 0, 0));
+  scene.commit();
+  EXPECT_FALSE(scene.cast(origin, ahead, 100.0).has_value());
+  hit = scene.cast(origin + Vector3d(0, 10, 0), ahead, 100.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range_m, 17.5, 0.01);
+  EXPECT_EQ(hit->label.actor_id, 7u);
+  // The world (an identity instance of its own scene) still answers as the world.
+  EXPECT_NE(scene.world_instance_id(), RTC_INVALID_GEOMETRY_ID);
+  EXPECT_EQ(scene.label(0, 0, scene.world_instance_id()).material, Material::kAsphalt);
+  EXPECT_EQ(scene.label(0, 2, scene.world_instance_id()).material, Material::kMetal);
+  hit = scene.cast(Vector3d(0, 0, 1.8), Vector3d(0, 0, -1), 10.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->label.actor_id, 0u);
+}
+
+TEST_F(EmbreeSceneTest, RetroreflectivePlateOnTheRear) {
+  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+  scene.add_actor(2, lb::make_van_mesh());
+  scene.set_actor_pose(2, lb::planar_pose(10, 0, 0, 0));
+  scene.commit();
+  // The rear plate's centre is at y = 0, z = 0.3 + 0.205 m.
+  const auto hit = scene.cast(Vector3d(0, 0, 0.505), Vector3d(1, 0, 0), 100.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->label.material, Material::kPlate);
+  EXPECT_NEAR(hit->range_m, 7.5, 1e-3);
+}
+
+TEST_F(EmbreeSceneTest, MotionTransformSeenAtBothTimes) {
+  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+  scene.add_actor(4, lb::make_van_mesh());
+  // Facing the sensor side-on: yaw 90 deg, so the van's right side (y = -W/2) faces -x.
+  // t0: centre at x = 20, t1: x = 30 -> side face at x = 19 and 29.
+  scene.set_actor_motion(4, lb::planar_pose(20, 0, 0, M_PI / 2),
+                         lb::planar_pose(30, 0, 0, M_PI / 2));
+  scene.commit();
+  const Vector3d origin(0, 0, 1.0), ahead(1, 0, 0);
+  const auto h0 = scene.cast(origin, ahead, 100.0, 0.0f);
+  const auto h1 = scene.cast(origin, ahead, 100.0, 1.0f);
+  const auto hm = scene.cast(origin, ahead, 100.0, 0.5f);
+  ASSERT_TRUE(h0 && h1 && hm);
+  EXPECT_NEAR(h0->range_m, 19.0, 0.01);
+  EXPECT_NEAR(h1->range_m, 29.0, 0.01);
+  EXPECT_NEAR(hm->range_m, 24.0, 0.01);
+  EXPECT_EQ(h1->label.actor_id, 4u);
+}
+
+TEST_F(EmbreeSceneTest, NormalToWorldRotatesInstanceNormals) {
+  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+  scene.add_actor(5, lb::make_van_mesh());
+  scene.set_actor_motion(5, lb::planar_pose(0, 0, 0, M_PI / 2), lb::planar_pose(0, 0, 0, M_PI));
+  scene.commit();
+  // The instance's geometry id is what Embree reports as instID; find it via a hit.
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray.org_x = -20.0f;
+  rh.ray.org_z = 1.0f;
+  rh.ray.dir_x = 1.0f;
+  rh.ray.tfar = 100.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene.handle(), &ctx, &rh);
+  ASSERT_NE(rh.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
+  const unsigned inst = rh.hit.instID[0];
+  // Vehicle +x (forward) turns into world +y at t0 (yaw 90) and world -x at t1 (yaw 180).
+  const Vector3d n0 = scene.normal_to_world(Vector3d(2, 0, 0), inst, 0.0f);
+  const Vector3d n1 = scene.normal_to_world(Vector3d(2, 0, 0), inst, 1.0f);
+  EXPECT_NEAR((n0 - Vector3d(0, 1, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((n1 - Vector3d(-1, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_EQ(scene.label(rh.hit.geomID, rh.hit.primID, inst).actor_id, 5u);
+  // World normals are only normalised.
+  const Vector3d nw = scene.normal_to_world(Vector3d(0, 0, 3), RTC_INVALID_GEOMETRY_ID, 0.0f);
+  EXPECT_NEAR((nw - Vector3d(0, 0, 1)).norm(), 0.0, 1e-12);
+}
+
+TEST_F(EmbreeSceneTest, UnknownActorThrows) {
+  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+  EXPECT_THROW(scene.set_actor_pose(9, lb::Pose::Identity()), lb::RuntimeError);
+}
+
+}  // namespace

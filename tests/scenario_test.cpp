@@ -1,0 +1,123 @@
+// The scenario loader: the shipped scenarios load; malformed ones give one line naming the
+// file, the line and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <lb/core/error.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSrc = LB_SOURCE_DIR;
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "lb_scenario_test";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kValid = R"(name: t
+track: monza
+start: {section: Serraglio}
+duration_s: 10
+vehicles:
+  - name: ego
+    type: quadricycle
+    start: {lane: 0, speed_mps: 10}
+    behaviours:
+      - {at: {t_s: 0}, do: follow, target: van, time_gap_s: 1.5}
+  - name: van
+    start: {offset_m: 20}
+    behaviours:
+      - {at: {t_s: 0}, do: cruise, speed_mps: 12}
+)";
+
+// Loads `text` with `from` replaced by `to` and returns the error message ("" when it loads).
+std::string error_of(const std::string& from, const std::string& to) {
+  std::string text = kValid;
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    lb::load_scenario_file(write_temp("bad.yaml", text));
+  } catch (const lb::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const char* f : {"monza_serraglio_parabolica", "following", "overtake_left",
+                        "target_overtakes", "full_lap"}) {
+    const lb::ScenarioConfig c = lb::load_scenario_file(kSrc + "/scenarios/" + f + ".yaml");
+    EXPECT_EQ(c.vehicles.size(), 2u) << f;
+    EXPECT_GT(c.duration_s, 0) << f;
+  }
+}
+
+TEST(Scenario, ValidFileFillsTheConfig) {
+  const lb::ScenarioConfig c = lb::load_scenario_file(write_temp("ok.yaml", kValid));
+  EXPECT_EQ(c.name, "t");
+  EXPECT_DOUBLE_EQ(c.duration_s, 10);
+  EXPECT_DOUBLE_EQ(c.traffic.step_s, 0.05);
+  ASSERT_EQ(c.vehicles.size(), 2u);
+  EXPECT_EQ(c.vehicles[0].type.name, "quadricycle");
+  EXPECT_NEAR(c.vehicles[1].start_s_m - c.vehicles[0].start_s_m, 20.0, 1e-9);
+  EXPECT_EQ(c.vehicles[0].timeline[0].kind, lb::BehaviourKind::kFollow);
+}
+
+TEST(Scenario, UnknownKeyNamesFileLineAndField) {
+  const std::string e = error_of("duration_s: 10", "duration_s: 10\ncolour: red");
+  EXPECT_NE(e.find("bad.yaml:5: field 'colour': unknown key"), std::string::npos) << e;
+}
+
+TEST(Scenario, WrongType) {
+  const std::string e = error_of("duration_s: 10", "duration_s: ten");
+  EXPECT_NE(e.find(":4: field 'duration_s': wrong type"), std::string::npos) << e;
+}
+
+TEST(Scenario, NegativeDuration) {
+  const std::string e = error_of("duration_s: 10", "duration_s: -3");
+  EXPECT_NE(e.find(":4: field 'duration_s': must be positive"), std::string::npos) << e;
+}
+
+TEST(Scenario, UnknownSection) {
+  const std::string e = error_of("section: Serraglio", "section: Nowhere");
+  EXPECT_NE(e.find(":3: field 'start.section'"), std::string::npos) << e;
+  EXPECT_NE(e.find("Nowhere"), std::string::npos) << e;
+}
+
+TEST(Scenario, UnknownBehaviourAndTarget) {
+  EXPECT_NE(error_of("do: cruise", "do: fly").find("field 'vehicles[1].behaviours[0].do'"),
+            std::string::npos);
+  EXPECT_NE(error_of("target: van", "target: bus").find("behaviour target 'bus'"),
+            std::string::npos);
+}
+
+TEST(Scenario, BadLaneAndTrigger) {
+  EXPECT_NE(error_of("lane: 0", "lane: 7").find("field 'vehicles[0].start.lane'"),
+            std::string::npos);
+  EXPECT_NE(error_of("{t_s: 0}, do: cruise", "{}, do: cruise")
+                .find("needs exactly one of t_s, s_m, gap_below_m, gap_above_m"),
+            std::string::npos);
+}
+
+TEST(Scenario, MissingFileAndSyntaxError) {
+  try {
+    lb::load_scenario_file("/nonexistent/x.yaml");
+    FAIL();
+  } catch (const lb::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
+  }
+  EXPECT_THROW(lb::load_scenario_file(write_temp("syntax.yaml", "name: [unclosed\n")),
+               lb::ConfigError);
+  EXPECT_THROW(lb::load_scenario_file(write_temp("empty.yaml", "")), lb::ConfigError);
+}
+
+}  // namespace

@@ -18,3 +18,6 @@ vehicles:
     start: {offset_m: 25, lane: 0, speed_mps: 14}
     behaviours:
       - {at: {t_s: 0}, do: cruise, speed_mps: 15}
+sensors:
+  lidar: {model: vlp16, rotation_hz: 10, return_mode: strongest}
+detectors: [geometric, geometric_lshape]

@@ -26,3 +26,6 @@ vehicles:
       - {at: {t_s: 0}, do: cruise, speed_mps: 13}
       - {at: {s_m: 4300}, do: overtake, target: ego, side: left, speed_delta_mps: 6, clearance_m: 12,
          speed_mps: 14}
+sensors:
+  lidar: {model: vlp16, rotation_hz: 10, return_mode: strongest}
+detectors: [geometric, geometric_lshape]

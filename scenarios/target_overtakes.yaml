@@ -18,3 +18,6 @@ vehicles:
       - {at: {t_s: 0}, do: follow, target: ego, time_gap_s: 1.2}
       - {at: {t_s: 6}, do: overtake, target: ego, side: left, speed_delta_mps: 6, clearance_m: 10,
          speed_mps: 15}
+sensors:
+  lidar: {model: vlp16, rotation_hz: 10, return_mode: strongest}
+detectors: [geometric, geometric_lshape]

@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <chrono>
+#include <deque>
+#include <fstream>
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
@@ -11,6 +14,12 @@
 #include <lb/sim/sumo_net.hpp>
 #include <lb/sim/traffic.hpp>
 #include <memory>
+#include <sstream>
+
+#include "detection_stage.hpp"
+#include "gnss_stage.hpp"
+#include "lidar_stage.hpp"
+#include "pose_history.hpp"
 
 namespace lb {
 namespace {
@@ -50,29 +59,47 @@ class Run {
       if (cfg.vehicles[i].name == cfg.ego) ego_ = i;
       if (cfg.vehicles[i].name == cfg.target) target_ = i;
     }
+    if (cfg.gnss_enabled && cfg.outputs.gnss)
+      gnss_ = std::make_unique<GnssStage>(cfg, track_.description().origin, folder_.dir());
+    for (const GnssConfig& g : cfg.gnss)
+      rtk_lag_s_ = std::max(rtk_lag_s_, g.latency_s + 2.0 / g.rate_hz);
+    if (cfg.lidar_enabled) {
+      lidar_ = std::make_unique<LidarStage>(cfg, track_, folder_.dir());
+      detection_ = std::make_unique<DetectionStage>(cfg, folder_.dir());
+    }
   }
 
   RunSummary run() {
     const auto wall0 = std::chrono::steady_clock::now();
     record();  // the state after insertion
+    history_.push(traffic_->time_s(), traffic_->states());
+    if (gnss_) gnss_->update(traffic_->time_s(), traffic_->states());
     while (traffic_->time_s() + 1e-9 < cfg_.duration_s) {
       tick();
       progress_.update(traffic_->time_s());
     }
+    while (!pending_.empty()) evaluate_next();
     progress_.finish();
     trajectories_.commit();
     phases_.commit();
+    if (gnss_) gnss_->commit();
+    if (lidar_) lidar_->finish();
+    if (detection_) detection_->finish(config_text());
     RunSummary s;
     s.out_dir = folder_.dir();
     s.sim_time_s = traffic_->time_s();
     s.ticks = ticks_;
     s.order_swaps = count_order_swaps(gaps_m_);
     s.collisions = traffic_->collisions().size();
+    s.lidar_frames = frames_;
     s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     folder_.update_info({{"sim_time_s", s.sim_time_s},
                          {"ticks", s.ticks},
                          {"order_swaps", s.order_swaps},
-                         {"collisions", s.collisions}});
+                         {"collisions", s.collisions},
+                         {"lidar_frames", s.lidar_frames},
+                         {"failed_detector_frames", detection_ ? detection_->failed_frames() : 0},
+                         {"wall_s", s.wall_s}});
     folder_.mark_complete();
     return s;
   }
@@ -82,8 +109,36 @@ class Run {
     // 1. SUMO step: every actor's exact state at the new time.
     traffic_->step();
     ++ticks_;
-    // 2-5. World poses, sensors, detectors and evaluation hooks attach here.
     record();
+    // 2. World poses: the history the sensors interpolate from.
+    history_.push(traffic_->time_s(), traffic_->states());
+    // 3. Sensors: GNSS every tick; LiDAR sweeps whose end has been simulated.
+    if (gnss_) gnss_->update(traffic_->time_s(), traffic_->states());
+    if (!lidar_) return;
+    for (LidarFrame& frame : lidar_->poll(traffic_->time_s(), history_))
+      pending_.push_back(std::move(frame));
+    // 4-5. Detectors and evaluation, once the RTK epochs around the frame's end have arrived.
+    while (!pending_.empty() && pending_.front().t_end_s + rtk_lag_s_ <= traffic_->time_s() + 1e-9)
+      evaluate_next();
+  }
+
+  void evaluate_next() {
+    const LidarFrame& frame = pending_.front();
+    const std::vector<ActorState> actors = history_.at(frame.t_end_s);
+    const std::string phase =
+        ego_ == target_ ? "none" : to_string(classify_phase(track_, actors[ego_], actors[target_]));
+    std::optional<Eigen::Vector2d> rtk;
+    if (gnss_) rtk = gnss_->target_in_ego(frame.t_end_s);
+    detection_->process(frame, actors, phase, rtk);
+    ++frames_;
+    pending_.pop_front();
+  }
+
+  std::string config_text() const {
+    std::ifstream in(cfg_.file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
   }
 
   void record() {
@@ -107,6 +162,13 @@ class Run {
   CsvFile phases_;
   Progress progress_;
   std::unique_ptr<Traffic> traffic_;
+  PoseHistory history_;
+  std::unique_ptr<GnssStage> gnss_;
+  std::unique_ptr<LidarStage> lidar_;
+  std::unique_ptr<DetectionStage> detection_;
+  int frames_ = 0;
+  std::deque<LidarFrame> pending_;  // cast, waiting for the RTK epochs after their end
+  double rtk_lag_s_ = 0.0;
   size_t ego_ = 0, target_ = 0;
   int ticks_ = 0;
   std::vector<double> gaps_m_;

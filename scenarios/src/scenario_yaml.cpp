@@ -1,3 +1,5 @@
+#include <lb/scenarios/gnss_yaml.hpp>
+#include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
@@ -61,7 +63,15 @@ BehaviourStep read_step(const Fields& f, int lane_count) {
   return b;
 }
 
-VehicleSpec read_vehicle(const Fields& f, const ScenarioConfig& cfg, const Track& track) {
+// A vehicle's RTK-GNSS receiver: the paper's defaults (ego: antenna at the LiDAR with a heading
+// solution; others: 1.2 m ahead of the back), then the vehicle's `gnss` block.
+GnssConfig read_vehicle_gnss(const Fields& f, const VehicleSpec& v, bool is_ego) {
+  GnssConfig g = is_ego ? ego_gnss_config() : van_gnss_config(v.type.length_m, v.type.height_m);
+  if (f.has("gnss")) read_gnss_config(f.child("gnss"), g);
+  return g;
+}
+
+VehicleSpec read_vehicle(const Fields& f, ScenarioConfig& cfg, const Track& track) {
   VehicleSpec v;
   std::string type = "van";
   f.req("name", v.name).opt("type", type);
@@ -94,6 +104,7 @@ VehicleSpec read_vehicle(const Fields& f, const ScenarioConfig& cfg, const Track
     v.timeline.push_back(read_step(
         Fields(steps[i], f.file(), f.field("behaviours") + "[" + std::to_string(i) + "]"),
         track.description().lane_count));
+  cfg.gnss.push_back(read_vehicle_gnss(f, v, v.name == cfg.ego));
   f.finish();
   return v;
 }
@@ -152,6 +163,19 @@ void read_outputs(const Fields& f, ScenarioConfig& cfg) {
   cfg.outputs.frames = it->second;
 }
 
+void read_sensors(const Fields& f, ScenarioConfig& cfg) {
+  if (!f.has("sensors")) return;
+  const Fields s = f.child("sensors");
+  if (s.has("lidar")) {
+    read_lidar_config(s.child("lidar"), cfg.lidar);
+    cfg.lidar_enabled = true;
+    // Every draw derives from the scenario seed unless the block sets its own.
+    if (!s.child("lidar").has("seed")) cfg.lidar.seed = cfg.seed;
+  }
+  s.opt("gnss", cfg.gnss_enabled);
+  s.finish();
+}
+
 void check_references(const Fields& f, const ScenarioConfig& cfg) {
   std::set<std::string> names;
   for (const auto& v : cfg.vehicles)
@@ -189,7 +213,7 @@ ScenarioConfig load_scenario_file(const std::string& path) {
                                         cfg, track));
   read_detectors(f, cfg);
   read_outputs(f, cfg);
-  f.node("sensors");     // read by the sensor loaders (added with the sensors)
+  read_sensors(f, cfg);
   f.node("assertions");  // read by the assertion loader (scenario CI)
   f.finish();
   check_references(f, cfg);

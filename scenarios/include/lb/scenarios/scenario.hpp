@@ -2,6 +2,8 @@
 // A scenario: where and how long to drive, who drives how, which sensors and detectors run,
 // what is written and what is asserted. Filled and validated by load_scenario_file().
 #include <cstdint>
+#include <lb/sensors/gnss.hpp>
+#include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sim/traffic.hpp>
 #include <map>
 #include <string>
@@ -35,6 +37,9 @@ struct ScenarioConfig {
   std::string ego = "ego";            // the vehicle carrying the sensors
   std::string target = "van";         // the vehicle the paper's metrics score
   bool lidar_enabled = false;         // a `sensors.lidar` block is present
+  LidarConfig lidar;                  // on the ego (mount in the ego's vehicle frame)
+  bool gnss_enabled = true;           // an RTK-GNSS receiver on every vehicle
+  std::vector<GnssConfig> gnss;       // one per vehicle, in the order of `vehicles`
   std::vector<DetectorSpec> detectors;
   OutputConfig outputs;
 };

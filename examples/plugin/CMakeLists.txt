@@ -1,0 +1,25 @@
+# The example detector plugin, and a bad-ABI fixture for tests/plugin_test.cpp.
+# Added from the top-level CMakeLists.txt after add_subdirectory(tests):
+#   add_subdirectory(examples/plugin)
+# A plugin uses only lidarbench's headers (never its static libraries), and Eigen for types.hpp.
+set(lb_plugin_dir ${CMAKE_CURRENT_LIST_DIR})
+function(lb_add_plugin name src)
+  add_library(${name} MODULE ${lb_plugin_dir}/${src})
+  target_include_directories(${name} PRIVATE
+    ${CMAKE_SOURCE_DIR}/core/include ${CMAKE_SOURCE_DIR}/detectors/include)
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen lb_warnings)
+  target_compile_features(${name} PRIVATE cxx_std_17)
+  set_target_properties(${name} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+endfunction()
+
+lb_add_plugin(lb_example_plugin height_grid_detector.cpp)
+lb_add_plugin(lb_bad_abi_plugin bad_abi_plugin.cpp)
+
+# The plugin test loads both by path.
+if(TARGET plugin_test)
+  add_dependencies(plugin_test lb_example_plugin lb_bad_abi_plugin)
+  target_compile_definitions(plugin_test PRIVATE
+    LB_EXAMPLE_PLUGIN="$<TARGET_FILE:lb_example_plugin>"
+    LB_BAD_ABI_PLUGIN="$<TARGET_FILE:lb_bad_abi_plugin>")
+endif()

@@ -1,0 +1,116 @@
+#include "detection_stage.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <lb/core/atomic_file.hpp>
+#include <lb/core/error.hpp>
+#include <lb/eval/report.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+namespace lb {
+namespace {
+
+constexpr std::size_t kMaxSnapshots = 4;
+constexpr std::size_t kSnapshotPoints = 6000;  // subsampled for the report's BEV plots
+
+nlohmann::json obstacle_json(std::uint64_t frame, double t_s, const Obstacle& o) {
+  nlohmann::json j = {{"frame", frame},
+                      {"t_s", t_s},
+                      {"id", o.id},
+                      {"centre", {o.centre.x(), o.centre.y(), o.centre.z()}},
+                      {"size", {o.length_m, o.width_m, o.height_m}},
+                      {"yaw", nullptr},
+                      {"class", to_string(o.cls)},
+                      {"confidence", o.confidence},
+                      {"points", o.point_indices.size()}};
+  if (o.yaw_rad) j["yaw"] = *o.yaw_rad;
+  return j;
+}
+
+}  // namespace
+
+DetectionStage::DetectionStage(const ScenarioConfig& cfg, const std::filesystem::path& run_dir)
+    : cfg_(cfg), dir_(run_dir) {
+  for (size_t i = 0; i < cfg.vehicles.size(); ++i)
+    if (cfg.vehicles[i].name == cfg.ego) ego_id_ = static_cast<std::uint32_t>(i + 1);
+  if (cfg.outputs.gt) gt_csv_ = std::make_unique<GtCsvWriter>(dir_ / "gt.csv");
+  if (!cfg.detectors.empty()) std::filesystem::create_directories(dir_ / "detections");
+  for (const DetectorSpec& d : cfg.detectors) {
+    Entry e{d.name, detector_registry().create(d.name, d.params),
+            std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl"))};
+    detectors_.push_back(std::move(e));
+  }
+}
+
+eval::DetectorFrame DetectionStage::run_detector(Entry& e, const LidarFrame& frame) {
+  eval::DetectorFrame out;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    DetectionResult r = e.detector->detect(frame);
+    out.obstacles = std::move(r.obstacles);
+    out.timings = std::move(r.timings);
+  } catch (const std::exception& ex) {
+    // A detector that throws on one frame is recorded as failed on that frame; the run goes on.
+    spdlog::warn("detector '{}' failed on frame {}: {}", e.name, frame.index, ex.what());
+    out.failed = true;
+    ++failed_frames_;
+  }
+  out.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  for (const Obstacle& o : out.obstacles)
+    e.jsonl->stream() << obstacle_json(frame.index, frame.t_end_s, o).dump() << '\n';
+  return out;
+}
+
+void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorState>& actors,
+                             const std::string& phase,
+                             const std::optional<Eigen::Vector2d>& rtk_target_xy) {
+  // 1. Exact ground truth at the sweep end.
+  const FrameGroundTruth gt = compute_ground_truth(frame, actors, ego_id_);
+  if (gt_csv_) gt_csv_->append(gt);
+  // 2. The evaluation record: ground truth, phase and RTK reference ...
+  eval::EvalFrame ef;
+  ef.frame = frame.index;
+  ef.t_s = frame.t_end_s;
+  ef.phase = phase;
+  ef.rtk_target_xy = rtk_target_xy;
+  for (const ActorGroundTruth& a : gt.actors)
+    ef.gt.push_back({a.actor_id, a.cls, a.box_sensor, a.name == cfg_.target, a.n_points});
+  // 3. ... and every detector's obstacles.
+  for (Entry& e : detectors_) ef.detections[e.name] = run_detector(e, frame);
+  maybe_snapshot(frame, ef);
+  evaluator_.add(ef);
+}
+
+void DetectionStage::maybe_snapshot(const LidarFrame& frame, const eval::EvalFrame& ef) {
+  // The first frame of each phase with the target in view, up to a few, for the report.
+  if (snapshots_.size() >= kMaxSnapshots ||
+      std::find(snapshot_phases_.begin(), snapshot_phases_.end(), ef.phase) != snapshot_phases_.end())
+    return;
+  const auto target = std::find_if(ef.gt.begin(), ef.gt.end(), [](const eval::GtObject& g) {
+    return g.is_target && g.n_points > 20;
+  });
+  if (target == ef.gt.end()) return;
+  eval::BevSnapshot s;
+  s.t_s = ef.t_s;
+  const size_t step = std::max<size_t>(1, frame.points.size() / kSnapshotPoints);
+  for (size_t i = 0; i < frame.points.size(); i += step)
+    s.points.emplace_back(frame.points[i].x, frame.points[i].y, frame.points[i].z);
+  for (const eval::GtObject& g : ef.gt) s.gt.push_back(g.box_sensor);
+  for (const auto& [name, d] : ef.detections) s.det[name] = d.obstacles;
+  snapshots_.push_back(std::move(s));
+  snapshot_phases_.push_back(ef.phase);
+}
+
+void DetectionStage::finish(const std::string& config_text) {
+  if (gt_csv_) gt_csv_->commit();
+  for (Entry& e : detectors_) e.jsonl->commit();
+  eval::ReportOptions opt;
+  opt.title = "lidarbench: " + cfg_.name;
+  const eval::ReportResult r =
+      eval::write_run_report(dir_, evaluator_.metrics(), evaluator_.rows(),
+                             {config_text, snapshots_}, opt);
+  if (!r.plots_ok) spdlog::warn("report without plots: {}", r.plot_error);
+}
+
+}  // namespace lb

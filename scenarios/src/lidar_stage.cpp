@@ -1,0 +1,87 @@
+#include "lidar_stage.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <lb/sensors/cloud_io.hpp>
+#include <lb/sim/vehicle_mesh.hpp>
+#include <lb/sim/world.hpp>
+
+namespace lb {
+
+LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
+                       const std::filesystem::path& run_dir)
+    : cfg_(cfg),
+      device_(std::make_shared<EmbreeDevice>()),
+      scanner_(cfg.lidar) {
+  // 1. The static world, committed once.
+  WorldConfig world;
+  world.seed = cfg.seed;
+  scene_ = std::make_unique<EmbreeScene>(device_, build_world_mesh(track, world));
+  // 2. Every vehicle but the ego as an instance (the roof sensor does not see its own car).
+  for (size_t i = 0; i < cfg.vehicles.size(); ++i) {
+    const VehicleType& t = cfg.vehicles[i].type;
+    if (cfg.vehicles[i].name == cfg.ego) {
+      ego_index_ = i;
+      continue;
+    }
+    scene_->add_actor(static_cast<std::uint32_t>(i + 1),
+                      make_vehicle_mesh(t.name, {t.length_m, t.width_m, t.height_m}));
+  }
+  scene_->commit();
+  // 3. Frame outputs.
+  if (cfg.outputs.frames != FrameFormat::kNone) {
+    frames_dir_ = run_dir / "frames";
+    std::filesystem::create_directories(frames_dir_);
+  }
+  if (cfg.outputs.frames == FrameFormat::kPcap)
+    pcap_ = std::make_unique<Vlp16PcapWriter>(frames_dir_ / "capture.pcap", cfg.lidar);
+}
+
+std::vector<LidarFrame> LidarStage::poll(double t_now_s, const PoseHistory& history) {
+  const double T = scanner_.sweep_period_s();
+  // Sweeps tile the time axis from t = 0 (k/f .. (k+1)/f); the first one starts once the
+  // history covers its start.
+  if (next_sweep_ < 0) next_sweep_ = static_cast<long>(std::ceil(history.earliest_s() / T - 1e-9));
+  std::vector<LidarFrame> out;
+  while ((next_sweep_ + 1) * T <= t_now_s + 1e-9) {
+    out.push_back(cast(next_sweep_ * T, history));
+    write(out.back());
+    ++next_sweep_;
+  }
+  return out;
+}
+
+LidarFrame LidarStage::cast(double t0_s, const PoseHistory& history) {
+  const double t1_s = t0_s + scanner_.sweep_period_s();
+  const std::vector<ActorState> s0 = history.at(t0_s), s1 = history.at(t1_s);
+  // Every vehicle moves during the sweep: its instance has the poses at the sweep's ends.
+  for (size_t i = 0; i < s0.size(); ++i)
+    if (i != ego_index_)
+      scene_->set_actor_motion(s0[i].actor_id, s0[i].T_world_vehicle, s1[i].T_world_vehicle);
+  scene_->commit();
+  const Pose& T_vs = cfg_.lidar.mount.T_vehicle_sensor;
+  return scanner_.scan(*scene_, s0[ego_index_].T_world_vehicle * T_vs,
+                       s1[ego_index_].T_world_vehicle * T_vs, t0_s, frames_++);
+}
+
+void LidarStage::write(const LidarFrame& frame) {
+  char name[32];
+  switch (cfg_.outputs.frames) {
+    case FrameFormat::kPcd:
+      std::snprintf(name, sizeof name, "%06llu.pcd", static_cast<unsigned long long>(frame.index));
+      write_pcd(frame, frames_dir_ / name);
+      break;
+    case FrameFormat::kBin:
+      std::snprintf(name, sizeof name, "%06llu.bin", static_cast<unsigned long long>(frame.index));
+      write_kitti_bin(frame, frames_dir_ / name);
+      break;
+    case FrameFormat::kPcap: pcap_->write_frame(frame); break;
+    case FrameFormat::kNone: break;
+  }
+}
+
+void LidarStage::finish() {
+  if (pcap_) pcap_->close();
+}
+
+}  // namespace lb

@@ -1,0 +1,40 @@
+#pragma once
+// The LiDAR stage of the runner: the Embree scene of the world and the vehicles, the scanner
+// on the ego, and the optional frame files (PCD, KITTI .bin or a VLP-16 pcap).
+#include <filesystem>
+#include <lb/scenarios/scenario.hpp>
+#include <lb/sensors/lidar_scanner.hpp>
+#include <lb/sensors/vlp16_pcap.hpp>
+#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/track.hpp>
+#include <memory>
+#include <optional>
+
+#include "pose_history.hpp"
+
+namespace lb {
+
+class LidarStage {
+ public:
+  LidarStage(const ScenarioConfig& cfg, const Track& track, const std::filesystem::path& run_dir);
+  // Casts every sweep whose end time has been simulated; returns the frames in time order.
+  std::vector<LidarFrame> poll(double t_now_s, const PoseHistory& history);
+  void finish();  // commits the capture
+  double period_s() const { return scanner_.sweep_period_s(); }
+
+ private:
+  LidarFrame cast(double t0_s, const PoseHistory& history);
+  void write(const LidarFrame& frame);
+
+  const ScenarioConfig& cfg_;
+  size_t ego_index_ = 0;
+  std::filesystem::path frames_dir_;
+  std::shared_ptr<EmbreeDevice> device_;
+  std::unique_ptr<EmbreeScene> scene_;
+  LidarScanner scanner_;
+  std::unique_ptr<Vlp16PcapWriter> pcap_;
+  long next_sweep_ = -1;  // index k of the next sweep [k/f, (k+1)/f]
+  std::uint64_t frames_ = 0;
+};
+
+}  // namespace lb

@@ -1,0 +1,232 @@
+// run_replay: a detector over recorded clouds into an output folder that appears only when
+// complete (docs/replay.md).
+#include <unistd.h>
+
+#include <chrono>
+#include <lb/core/atomic_file.hpp>
+#include <lb/core/error.hpp>
+#include <lb/eval/report.hpp>
+#include <lb/scenarios/lidar_yaml.hpp>
+#include <lb/scenarios/replay.hpp>
+#include <memory>
+#include <set>
+#include <spdlog/spdlog.h>
+
+namespace lb {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Prepared {
+  std::vector<ReplayInput> inputs;
+  ReplaySensor sensor;
+  std::unique_ptr<Detector> detector;
+  bool scored = false;
+};
+
+std::string source_of(const ReplayOptions& o) {
+  return o.config_file.empty() ? "(command line)" : o.config_file;
+}
+
+std::unique_ptr<Detector> make_detector(const ReplayOptions& o) {
+  const DetectorRegistry& reg = detector_registry();
+  if (o.detector.empty()) throw ConfigError(source_of(o), 0, "detector", "missing (--detector)");
+  if (!reg.has(o.detector)) {
+    std::string known;
+    for (const auto& n : reg.names()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError(source_of(o), 0, "detector",
+                      "unknown detector '" + o.detector + "' (known: " + known + ")");
+  }
+  try {
+    return reg.create(o.detector, o.params);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(source_of(o), 0, "detector.params", e.what());
+  }
+}
+
+void check_labels(const ReplayOptions& o, const std::vector<ReplayInput>& inputs) {
+  if (o.labels_dir.empty() != o.calib_dir.empty())
+    throw ConfigError("(command line)", 0, o.labels_dir.empty() ? "--labels" : "--calib",
+                      "--labels and --calib go together");
+  for (const fs::path& d : {o.labels_dir, o.calib_dir})
+    if (!fs::is_directory(d)) throw ConfigError(d.string(), 0, "", "no such folder");
+  for (const ReplayInput& in : inputs) {
+    if (in.format == CloudFormat::kPcap)
+      throw ConfigError(in.path.string(), 0, "--labels",
+                        "labels need one frame per file (.pcd or .bin), not a .pcap");
+    const std::string name = in.path.stem().string() + ".txt";
+    for (const fs::path& d : {o.labels_dir, o.calib_dir})
+      if (!fs::is_regular_file(d / name))
+        throw ConfigError((d / name).string(), 0, "", "missing for " + in.path.string());
+  }
+}
+
+void check_out_dir(const fs::path& out) {
+  std::error_code ec;
+  if (out.empty()) throw ConfigError("(command line)", 0, "--out", "missing");
+  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
+    throw ConfigError(out.string(), 0, "--out", "exists and is not an empty folder");
+}
+
+Prepared prepare(const ReplayOptions& o) {
+  Prepared p;
+  p.detector = make_detector(o);
+  p.inputs = discover_inputs(o.inputs);
+  if (!o.sensor.empty()) p.sensor.spec = load_lidar_spec(o.sensor);
+  if (o.mount_height_m && !(*o.mount_height_m > 0.0 && *o.mount_height_m <= 10.0))
+    throw ConfigError(source_of(o), 0, "mount_height_m", "must be in (0, 10] m");
+  p.sensor.mount_height_m = o.mount_height_m;
+  p.scored = !o.labels_dir.empty() || !o.calib_dir.empty();
+  if (p.scored) check_labels(o, p.inputs);
+  check_out_dir(o.out_dir);
+  return p;
+}
+
+// Removes the temporary folder unless the run got to the rename.
+struct TempDir {
+  fs::path path;
+  bool keep = false;
+  ~TempDir() {
+    std::error_code ec;
+    if (!keep) fs::remove_all(path, ec);
+  }
+};
+
+nlohmann::json run_info(const ReplayOptions& o, const Prepared& p) {
+  nlohmann::json j;
+  j["command"] = "detect";
+  j["detector"] = {{"name", o.detector}, {"params", o.params}};
+  j["config_file"] = o.config_file;
+  j["sensor"] = o.sensor.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.sensor);
+  j["mount_height_m"] = o.mount_height_m ? nlohmann::json(*o.mount_height_m) : nullptr;
+  j["inputs"] = nlohmann::json::array();
+  for (const auto& in : p.inputs)
+    j["inputs"].push_back({{"path", in.path.string()}, {"format", to_string(in.format)}});
+  if (p.scored) j["labels"] = {{"labels", o.labels_dir.string()}, {"calib", o.calib_dir.string()}};
+  return j;
+}
+
+// Everything a run accumulates frame by frame.
+struct RunState {
+  std::unique_ptr<AtomicOfstream> jsonl, timings;
+  std::unique_ptr<eval::Evaluator> evaluator;
+  std::unique_ptr<RangeErrorAccumulator> ranges;
+  eval::ReportData report;
+  std::uint64_t frame = 0;
+  std::size_t obstacles = 0, failed = 0;
+  std::set<std::string> scales;
+};
+
+void add_snapshot(RunState& s, double t_s, const LidarFrame& f,
+                  const std::vector<eval::GtObject>& gt, const std::string& name,
+                  const std::vector<Obstacle>& det) {
+  eval::BevSnapshot snap;
+  snap.t_s = t_s;
+  const std::size_t step = f.points.size() / 20000 + 1;  // keep report_data.json small
+  for (std::size_t i = 0; i < f.points.size(); i += step)
+    snap.points.emplace_back(f.points[i].x, f.points[i].y, f.points[i].z);
+  for (const auto& g : gt) snap.gt.push_back(g.box_sensor);
+  snap.det[name] = det;
+  s.report.bev.push_back(std::move(snap));
+}
+
+void process_frame(RunState& s, const ReplayOptions& o, Detector& det, ReplayFrame& rf,
+                   std::size_t n_inputs) {
+  rf.frame.index = s.frame;
+  eval::DetectorFrame df;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    DetectionResult r = det.detect(rf.frame);
+    df.obstacles = std::move(r.obstacles);
+    df.timings = std::move(r.timings);
+  } catch (const std::exception& e) {
+    spdlog::warn("frame {} ({}): detector failed: {}", s.frame, rf.source.string(), e.what());
+    df.failed = true;
+    ++s.failed;
+  }
+  df.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
+  for (const Obstacle& ob : df.obstacles)
+    s.jsonl->stream() << obstacle_json(s.frame, rf, ob).dump() << '\n';
+  s.obstacles += df.obstacles.size();
+  for (const StageTiming& t : df.timings)
+    s.timings->stream() << s.frame << ',' << t.stage << ',' << t.ms << '\n';
+  s.timings->stream() << s.frame << ",total," << df.frame_ms << '\n';
+  if (rf.intensity_scale) s.scales.insert(to_string(*rf.intensity_scale));
+  if (s.evaluator) {
+    const std::string name = rf.source.stem().string() + ".txt";
+    const auto gt = replay_ground_truth(read_kitti_labels(o.labels_dir / name),
+                                        read_kitti_calib(o.calib_dir / name), rf.frame);
+    eval::EvalFrame ef;
+    ef.frame = s.frame;
+    // .pcd/.bin carry no time: frames are taken 0.1 s apart (a 10 Hz sensor, as KITTI's).
+    ef.t_s = rf.frame.t_end_s > 0 ? rf.frame.t_end_s : 0.1 * double(s.frame);
+    ef.gt = gt;
+    ef.detections[o.detector] = df;
+    s.evaluator->add(ef);
+    s.ranges->add(gt, df.obstacles);
+    if (s.frame == 0 || s.frame == n_inputs / 2 || s.frame + 1 == n_inputs)
+      add_snapshot(s, ef.t_s, rf.frame, gt, o.detector, df.obstacles);
+  }
+  ++s.frame;
+}
+
+void write_scores(RunState& s, const fs::path& dir, const nlohmann::json& info,
+                  const std::string& detector) {
+  eval::ReportData& data = s.report;
+  data.config_text = info.dump(2);
+  eval::write_eval_outputs(dir, s.evaluator->metrics(), s.evaluator->rows(), data);
+  // The eval library's by_range is about a target vehicle; replay adds all-object range errors.
+  nlohmann::json results = eval::read_json_file(dir / eval::kResultsJson);
+  results["replay"] = {{"range_errors", {{detector, s.ranges->to_json()}}},
+                       {"gate_m", s.evaluator->metrics().config.gate_m}};
+  write_file_atomic(dir / eval::kResultsJson, results.dump(2) + "\n");
+  eval::ReportOptions ro;
+  ro.title = "lidarbench detect: " + detector + " on labelled clouds";
+  const eval::ReportResult rr = eval::render_report(dir, ro);
+  if (!rr.plots_ok) spdlog::warn("report without figures: {}", rr.plot_error);
+}
+
+}  // namespace
+
+ReplaySummary run_replay(const ReplayOptions& o) {
+  Prepared p = prepare(o);
+  const fs::path out = fs::absolute(o.out_dir).lexically_normal();
+  std::error_code ec;
+  fs::create_directories(out.parent_path(), ec);
+  if (ec) throw RuntimeError("cannot create " + out.parent_path().string() + ": " + ec.message());
+  TempDir tmp{out.parent_path() /
+              ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()))};
+  fs::remove_all(tmp.path, ec);
+  if (!fs::create_directory(tmp.path, ec))
+    throw RuntimeError("cannot create " + tmp.path.string() + ": " + ec.message());
+
+  RunState s;
+  s.jsonl = std::make_unique<AtomicOfstream>(tmp.path / "detections.jsonl");
+  s.timings = std::make_unique<AtomicOfstream>(tmp.path / "timings.csv");
+  s.timings->stream() << "frame,stage,ms\n";
+  if (p.scored) {
+    s.evaluator = std::make_unique<eval::Evaluator>();
+    s.ranges = std::make_unique<RangeErrorAccumulator>(eval::MetricsConfig{});
+  }
+  for (const ReplayInput& in : p.inputs)
+    for (ReplayFrame& rf : read_replay_input(in, p.sensor))
+      process_frame(s, o, *p.detector, rf, p.inputs.size());
+  s.jsonl->commit();
+  s.timings->commit();
+
+  nlohmann::json info = run_info(o, p);
+  if (p.scored) write_scores(s, tmp.path, info, o.detector);
+  info["frames"] = s.frame;
+  info["obstacles"] = s.obstacles;
+  info["failed_frames"] = s.failed;
+  info["kitti_intensity_scales"] = s.scales;
+  info["status"] = "complete";
+  write_file_atomic(tmp.path / "run.json", info.dump(2) + "\n");
+  fs::rename(tmp.path, out, ec);
+  if (ec) throw RuntimeError("cannot move the run to " + out.string() + ": " + ec.message());
+  tmp.keep = true;
+  return {s.frame, s.obstacles, p.scored, out};
+}
+
+}  // namespace lb

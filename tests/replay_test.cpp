@@ -1,0 +1,294 @@
+// Replay of recorded clouds (lidarbench detect): input formats, intensity scaling, rings from
+// elevation, KITTI label/calib conversion, a detect run with scoring, malformed inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <lb/core/error.hpp>
+#include <lb/core/pose.hpp>
+#include <lb/eval/results.hpp>
+#include <lb/scenarios/lidar_yaml.hpp>
+#include <lb/scenarios/replay.hpp>
+#include <lb/sensors/cloud_io.hpp>
+#include <lb/sensors/vlp16_pcap.hpp>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "geometric_scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "lb_replay_test" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write_text(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The 5 x 2 x 2.5 m van at (10, 3) on flat ground 1.8 m below a VLP-16.
+lb::LidarFrame van_frame() {
+  lb::test::SyntheticScene scene;
+  scene.boxes.push_back(lb::test::van(10.0, 3.0, 0.0));
+  return lb::test::cast_vlp16(scene);
+}
+
+// KITTI's axes: camera x = -velo y, y = -velo z, z = velo x, then translation t.
+std::string calib_text(const Eigen::Vector3d& t, const std::string& r0 = "1 0 0 0 1 0 0 0 1") {
+  std::ostringstream s;
+  s << "P0: 7.2e+02 0 6.0e+02 0 0 7.2e+02 1.7e+02 0 0 0 1 0\n"
+    << "R0_rect: " << r0 << "\n"
+    << "Tr_velo_to_cam: 0 -1 0 " << t.x() << " 0 0 -1 " << t.y() << " 1 0 0 " << t.z() << "\n"
+    << "Tr_imu_to_velo: 1 0 0 0 0 1 0 0 0 0 1 0\n";
+  return s.str();
+}
+
+lb::ReplayOptions geometric_options(const std::vector<std::string>& inputs, const fs::path& out) {
+  lb::ReplayOptions o;
+  o.detector = "geometric";
+  o.params["tracking"] = "false";
+  o.inputs = inputs;
+  o.out_dir = out;
+  o.mount_height_m = 1.8;
+  return o;
+}
+
+std::string config_error(const lb::ReplayOptions& o) {
+  try {
+    lb::run_replay(o);
+  } catch (const lb::ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(ReplayInputs, PcdReadWithFieldsAndMount) {
+  const fs::path d = fresh_dir("pcd");
+  const lb::LidarFrame f = van_frame();
+  lb::write_pcd(f, d / "000000.pcd");
+  const auto inputs = lb::discover_inputs({d.string()});
+  ASSERT_EQ(inputs.size(), 1u);
+  EXPECT_EQ(inputs[0].format, lb::CloudFormat::kPcd);
+  lb::ReplaySensor sensor;
+  sensor.mount_height_m = 1.73;
+  const auto frames = lb::read_replay_input(inputs[0], sensor);
+  ASSERT_EQ(frames.size(), 1u);
+  const lb::LidarFrame& g = frames[0].frame;
+  ASSERT_EQ(g.points.size(), f.points.size());
+  for (std::size_t i = 0; i < f.points.size(); i += 97) {
+    EXPECT_FLOAT_EQ(g.points[i].x, f.points[i].x);
+    EXPECT_FLOAT_EQ(g.points[i].z, f.points[i].z);
+    EXPECT_EQ(g.points[i].ring, f.points[i].ring);
+    EXPECT_FLOAT_EQ(g.points[i].intensity, f.points[i].intensity);
+  }
+  EXPECT_DOUBLE_EQ(g.mount.height_above_ground_m, 1.73);
+  EXPECT_DOUBLE_EQ(g.mount.T_vehicle_sensor.translation().z(), 1.73);
+  EXPECT_FALSE(frames[0].rings_assigned);  // the PCD has rings
+}
+
+TEST(ReplayInputs, KittiBinIntensityScalesDetected) {
+  const fs::path d = fresh_dir("bin");
+  lb::LidarFrame f;
+  for (float i : {0.0f, 100.0f, 255.0f}) f.points.push_back({1.0f, 2.0f, -1.0f, i});
+  lb::write_kitti_bin(f, d / "unit.bin");  // stored as 0..1
+  {
+    std::ofstream out(d / "byte.bin", std::ios::binary);  // stored as 0..255
+    for (float i : {0.0f, 100.0f, 255.0f}) {
+      const float v[4] = {1.0f, 2.0f, -1.0f, i};
+      out.write(reinterpret_cast<const char*>(v), sizeof v);
+    }
+  }
+  const auto inputs = lb::discover_inputs({d.string()});
+  ASSERT_EQ(inputs.size(), 2u);
+  EXPECT_EQ(inputs[0].path.filename(), "byte.bin");  // sorted
+  for (const auto& in : inputs) {
+    const auto rf = lb::read_replay_input(in, {});
+    ASSERT_EQ(rf.size(), 1u);
+    ASSERT_EQ(rf[0].frame.points.size(), 3u);
+    EXPECT_EQ(*rf[0].intensity_scale, in.path.stem() == "unit" ? lb::IntensityScale::kUnit
+                                                               : lb::IntensityScale::k255);
+    EXPECT_FLOAT_EQ(rf[0].frame.points[1].intensity, 100.0f) << in.path;
+    EXPECT_FLOAT_EQ(rf[0].frame.points[2].intensity, 255.0f) << in.path;
+    EXPECT_FLOAT_EQ(rf[0].frame.points[1].y, 2.0f);
+    EXPECT_EQ(rf[0].frame.points[1].ring, 0);  // no spec: rings stay 0
+  }
+}
+
+TEST(ReplayInputs, RingsFromElevationWithSpec) {
+  const lb::LidarSpec spec = lb::load_lidar_spec("vlp16");
+  lb::LidarFrame f;
+  for (int k = 0; k < spec.laser_count(); ++k) {
+    const double el = spec.lasers[std::size_t(k)].elevation_deg * M_PI / 180.0;
+    const double r = 12.0;
+    f.points.push_back({float(r), 0.0f,
+                        float(r * std::tan(el) + spec.lasers[std::size_t(k)].vertical_offset_m),
+                        10.0f});
+  }
+  ASSERT_TRUE(lb::assign_rings_from_elevation(f, spec));
+  for (int k = 0; k < spec.laser_count(); ++k) EXPECT_EQ(f.points[std::size_t(k)].ring, k);
+  EXPECT_FALSE(lb::assign_rings_from_elevation(f, spec));  // rings present now: left alone
+  lb::LidarFrame empty;
+  EXPECT_TRUE(lb::assign_rings_from_elevation(empty, spec));
+}
+
+TEST(ReplayInputs, PcapOneFramePerRevolution) {
+  const fs::path d = fresh_dir("pcap");
+  const lb::LidarFrame f = van_frame();
+  lb::LidarConfig cfg;
+  {
+    lb::Vlp16PcapWriter w(d / "cap.pcap", cfg);
+    for (int i = 0; i < 3; ++i) {
+      lb::LidarFrame fi = f;
+      fi.index = std::uint64_t(i);
+      fi.t_start_s = 0.1 * i;
+      fi.t_end_s = 0.1 * (i + 1);
+      w.write_frame(fi);
+    }
+    w.close();
+  }
+  const auto inputs = lb::discover_inputs({(d / "cap.pcap").string()});
+  lb::ReplaySensor sensor;
+  sensor.mount_height_m = 1.8;
+  const auto frames = lb::read_replay_input(inputs[0], sensor);
+  const auto cap = lb::read_vlp16_pcap(d / "cap.pcap");
+  ASSERT_EQ(frames.size(), cap.frames.size());
+  ASSERT_GE(frames.size(), 1u);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_EQ(frames[i].source_frame, i);
+    EXPECT_EQ(frames[i].frame.points.size(), cap.frames[i].points.size());
+    EXPECT_DOUBLE_EQ(frames[i].frame.mount.height_above_ground_m, 1.8);
+  }
+}
+
+TEST(ReplayKitti, CalibAndLabelToLidarFrame) {
+  const fs::path d = fresh_dir("kitti");
+  write_text(d / "calib.txt", calib_text({0.1, -0.2, -0.3}));
+  write_text(d / "label.txt",
+             "Car 0.00 0 -1.5 600 170 700 250 1.50 1.60 3.90 1.00 1.50 10.00 0.30\n"
+             "DontCare -1 -1 -10 500 170 520 190 -1 -1 -1 -1000 -1000 -1000 -10\n"
+             "Pedestrian 0.00 1 0.2 100 100 120 200 1.80 0.60 0.80 -2.00 1.60 8.00 0.00 0.9\n");
+  const lb::KittiCalib c = lb::read_kitti_calib(d / "calib.txt");
+  const auto labels = lb::read_kitti_labels(d / "label.txt");
+  ASSERT_EQ(labels.size(), 2u);  // DontCare dropped
+  EXPECT_EQ(lb::kitti_class(labels[0].type), lb::ObjectClass::kSmallMotor);
+  EXPECT_EQ(lb::kitti_class(labels[1].type), lb::ObjectClass::kPedestrian);
+  EXPECT_EQ(lb::kitti_class("Van"), lb::ObjectClass::kBigMotor);
+  EXPECT_EQ(lb::kitti_class("Cyclist"), lb::ObjectClass::kNonMotor);
+  // x_velo = R^T (x_cam - t) = (z - tz, -(x - tx), -(y - ty)) = (10.3, -0.9, -1.7) for the
+  // bottom centre; the box centre is h/2 = 0.75 higher; yaw = -0.3 - pi/2.
+  const lb::Box3 b = lb::kitti_box_velo(labels[0], c);
+  EXPECT_NEAR(b.centre.x(), 10.3, 1e-12);
+  EXPECT_NEAR(b.centre.y(), -0.9, 1e-12);
+  EXPECT_NEAR(b.centre.z(), -0.95, 1e-12);
+  EXPECT_NEAR(b.yaw_rad, -0.3 - M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(b.length_m, 3.9);
+  EXPECT_DOUBLE_EQ(b.width_m, 1.6);
+  EXPECT_DOUBLE_EQ(b.height_m, 1.5);
+  const lb::Box3 p = lb::kitti_box_velo(labels[1], c);  // (8.3, 2.1, -1.8) bottom, +0.9
+  EXPECT_NEAR(p.centre.x(), 8.3, 1e-12);
+  EXPECT_NEAR(p.centre.y(), 2.1, 1e-12);
+  EXPECT_NEAR(p.centre.z(), -0.9, 1e-12);
+  EXPECT_NEAR(p.yaw_rad, -M_PI / 2, 1e-12);
+}
+
+TEST(ReplayKitti, RectificationIsUndone) {
+  const fs::path d = fresh_dir("kitti_r0");
+  // R0 maps reference (x, y, z) to rectified (z, y, -x); its inverse maps (1, 1.5, 10) to
+  // (-10, 1.5, 1), which the axes of Tr (t = 0) take to velo (1, 10, -1.5).
+  write_text(d / "calib.txt", calib_text({0, 0, 0}, "0 0 1 0 1 0 -1 0 0"));
+  write_text(d / "label.txt", "Van 0 0 0 0 0 1 1 2.00 2.00 5.00 1.00 1.50 10.00 -1.5707963\n");
+  const lb::Box3 b = lb::kitti_box_velo(lb::read_kitti_labels(d / "label.txt")[0],
+                                        lb::read_kitti_calib(d / "calib.txt"));
+  EXPECT_NEAR(b.centre.x(), 1.0, 1e-12);
+  EXPECT_NEAR(b.centre.y(), 10.0, 1e-12);
+  EXPECT_NEAR(b.centre.z(), -0.5, 1e-12);
+  EXPECT_NEAR(b.yaw_rad, 0.0, 1e-6);
+}
+
+TEST(ReplayKitti, BadFilesNameFileLineField) {
+  const fs::path d = fresh_dir("kitti_bad");
+  write_text(d / "calib.txt", "R0_rect: 1 0 0 0 1 0 0 0 1\nTr_velo_to_cam: 1 2 3\n");
+  try {
+    lb::read_kitti_calib(d / "calib.txt");
+    FAIL();
+  } catch (const lb::ConfigError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "Tr_velo_to_cam");
+  }
+  write_text(d / "label.txt", "Car 0 0 0 0 0 1 1 1.5 1.6 3.9 1 1.5 ten 0\n");
+  try {
+    lb::read_kitti_labels(d / "label.txt");
+    FAIL();
+  } catch (const lb::ConfigError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_NE(std::string(e.what()).find("ten"), std::string::npos);
+  }
+}
+
+TEST(ReplayRun, DetectsTheVanAndScoresAgainstLabels) {
+  const fs::path d = fresh_dir("run");
+  fs::create_directories(d / "velodyne");
+  fs::create_directories(d / "label_2");
+  fs::create_directories(d / "calib");
+  const lb::LidarFrame f = van_frame();
+  for (const char* stem : {"000000", "000001"}) {
+    lb::write_kitti_bin(f, d / "velodyne" / (std::string(stem) + ".bin"));
+    write_text(d / "calib" / (std::string(stem) + ".txt"), calib_text({0, 0, 0}));
+    // The van: velo bottom centre (10, 3, -1.8) -> camera (-3, 1.8, 10); yaw 0 -> ry = -pi/2.
+    write_text(d / "label_2" / (std::string(stem) + ".txt"),
+               "Van 0 0 0 0 0 1 1 2.50 2.00 5.00 -3.00 1.80 10.00 -1.5707963\n");
+  }
+  lb::ReplayOptions o = geometric_options({(d / "velodyne").string()}, d / "out");
+  o.labels_dir = d / "label_2";
+  o.calib_dir = d / "calib";
+  const lb::ReplaySummary s = lb::run_replay(o);
+  EXPECT_EQ(s.frames, 2u);
+  EXPECT_TRUE(s.scored);
+  std::istringstream lines(read_text(d / "out" / "detections.jsonl"));
+  std::string line;
+  int near_van = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    const Eigen::Vector2d c(j["centre"][0].get<double>(), j["centre"][1].get<double>());
+    if ((c - Eigen::Vector2d(10.0, 3.0)).norm() < 1.5) ++near_van;
+    EXPECT_TRUE(j["yaw"].is_null());  // the paper's detector has axis-aligned boxes
+    EXPECT_GT(j["points"].get<int>(), 0);
+  }
+  EXPECT_EQ(near_van, 2);
+  EXPECT_NE(read_text(d / "out" / "timings.csv").find("0,ground,"), std::string::npos);
+  const auto run = nlohmann::json::parse(read_text(d / "out" / "run.json"));
+  EXPECT_EQ(run["status"], "complete");
+  EXPECT_EQ(run["frames"], 2);
+  const auto res = nlohmann::json::parse(read_text(d / "out" / "results.json"));
+  const auto& ex = res["detectors"]["geometric"]["exact"];
+  EXPECT_EQ(ex["hits"], 2);
+  EXPECT_EQ(ex["misses"], 0);
+  const auto& bins = res["replay"]["range_errors"]["geometric"];
+  EXPECT_EQ(bins[1]["gt"], 2);  // the van at 10.4 m lies in [10, 20)
+  EXPECT_EQ(bins[1]["matched"], 2);
+  EXPECT_LT(std::abs(bins[1]["x_error_m"]["mean"].get<double>()), 1.5);
+  EXPECT_TRUE(fs::exists(d / "out" / "report.html"));
+  EXPECT_EQ(config_error(o).find("not an empty folder") != std::string::npos, true);
+}
+
+TEST(ReplayRun, EmptyCloudIsANormalFrame) {
+  const fs::path d = fresh_dir("empty");
+  lb::write_kitti_bin(lb::LidarFrame{}, d / "000000.bin");
+  const lb::ReplaySummary s =
+      lb::run_replay(geometric_options({(d / "000000.bin").string()}, d / "out"));
+  EXPECT_EQ(s.frames, 1u);
+  EXPECT_EQ(s.obstacles, 0u);
+  EXPECT_EQ(read_text(d / "out" / "detections.jsonl"), "");
+}

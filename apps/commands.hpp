@@ -8,5 +8,6 @@ void add_track_commands(CLI::App& root);  // track info | track export
 void add_world_commands(CLI::App& root);  // world export
 void add_run_command(CLI::App& root);     // run [SCENARIO]
 void add_pcap_commands(CLI::App& root);   // pcap to-pcd
+void add_lidar_commands(CLI::App& root);  // lidar frame
 
 }  // namespace lb::app

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   lb::app::add_track_commands(root);
   lb::app::add_world_commands(root);
   lb::app::add_pcap_commands(root);
+  lb::app::add_lidar_commands(root);
   lb::app::add_report_commands(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {

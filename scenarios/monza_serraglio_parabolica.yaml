@@ -16,7 +16,7 @@ vehicles:
     behaviours:
       - {at: {t_s: 0}, do: follow, target: van, time_gap_s: 1.5}
       - {at: {t_s: 22}, do: overtake, target: van, side: left, speed_delta_mps: 6, clearance_m: 12,
-         speed_mps: 16}
+         speed_mps: 13.5}
       - {at: {s_m: 4400}, do: let_overtake, target: van, speed_mps: 11}
       - {at: {gap_above_m: 15}, do: follow, target: van, time_gap_s: 1.5}
   - name: van

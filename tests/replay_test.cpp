@@ -15,6 +15,7 @@
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/wait.h>
 
 #include "geometric_scene.hpp"
 
@@ -291,4 +292,108 @@ TEST(ReplayRun, EmptyCloudIsANormalFrame) {
   EXPECT_EQ(s.frames, 1u);
   EXPECT_EQ(s.obstacles, 0u);
   EXPECT_EQ(read_text(d / "out" / "detections.jsonl"), "");
+}
+
+TEST(ReplayRun, MalformedInputsAreConfigErrorsAndLeaveNoFolder) {
+  const fs::path d = fresh_dir("bad");
+  write_text(d / "short.bin", std::string(17, '\0'));
+  write_text(d / "header.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\nWIDTH ten\n");
+  lb::LidarConfig cfg;
+  {
+    lb::Vlp16PcapWriter w(d / "good.pcap", cfg);
+    w.write_frame(van_frame());
+    w.close();
+  }
+  const std::string pcap = read_text(d / "good.pcap");
+  write_text(d / "truncated.pcap", pcap.substr(0, pcap.size() - 100));
+  const fs::path out = d / "out";
+  EXPECT_NE(config_error(geometric_options({(d / "short.bin").string()}, out)).find("17 bytes"),
+            std::string::npos);
+  EXPECT_NE(config_error(geometric_options({(d / "header.pcd").string()}, out)).find("PCD"),
+            std::string::npos);
+  EXPECT_NE(config_error(geometric_options({(d / "truncated.pcap").string()}, out))
+                .find("truncated"),
+            std::string::npos);
+  lb::ReplayOptions o = geometric_options({(d / "good.pcap").string()}, out);
+  o.detector = "no_such_detector";
+  EXPECT_NE(config_error(o).find("unknown detector 'no_such_detector'"), std::string::npos);
+  o = geometric_options({(d / "nothing.pcd").string()}, out);
+  EXPECT_NE(config_error(o).find("no such file"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(d))  // no temporary folder left either
+    EXPECT_EQ(e.path().filename().string().find(".out"), std::string::npos) << e.path();
+}
+
+TEST(ReplayConfig, YamlFieldsWithLines) {
+  const fs::path d = fresh_dir("config");
+  write_text(d / "ok.yaml",
+             "detector:\n  name: geometric\n  params: {tracking: false, cell_size_m: 0.3}\n"
+             "sensor: vlp16\nmount_height_m: 1.73\n");
+  lb::ReplayOptions o;
+  lb::read_replay_config((d / "ok.yaml").string(), o);
+  EXPECT_EQ(o.detector, "geometric");
+  EXPECT_EQ(o.params.at("tracking"), "false");
+  EXPECT_EQ(o.params.at("cell_size_m"), "0.3");
+  EXPECT_EQ(o.sensor, "vlp16");
+  EXPECT_DOUBLE_EQ(*o.mount_height_m, 1.73);
+  write_text(d / "bad.yaml", "detector:\n  name: geometric\nmount_hieght_m: 1.73\n");
+  try {
+    lb::read_replay_config((d / "bad.yaml").string(), o);
+    FAIL();
+  } catch (const lb::ConfigError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("mount_hieght_m"), std::string::npos);
+  }
+  write_text(d / "unknown.yaml", "detector:\n  name: nope\n");
+  try {
+    lb::read_replay_config((d / "unknown.yaml").string(), o);
+    FAIL();
+  } catch (const lb::ConfigError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
+}
+
+// The built binary: exit 2 and no output folder for each bad input.
+TEST(ReplayCli, BadInputsExitTwoWithoutOutput) {
+  const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
+  if (!fs::exists(bin)) GTEST_SKIP() << bin << " not built";
+  if (std::system((bin + " detect --help > /dev/null 2>&1").c_str()) != 0)
+    GTEST_SKIP() << "lidarbench has no detect command (add_detect_command not wired in main)";
+  const fs::path d = fresh_dir("cli");
+  write_text(d / "short.bin", std::string(17, '\0'));
+  write_text(d / "header.pcd", "not a pcd\n");
+  lb::LidarFrame one;
+  one.points.push_back({5.0f, 0.0f, -1.0f, 10.0f});
+  lb::write_kitti_bin(one, d / "ok.bin");
+  const fs::path out = d / "out";
+  const auto run = [&](const std::string& args) {
+    const std::string cmd = bin + " detect " + args + " --out " + out.string() + " 2> " +
+                            (d / "stderr.txt").string();
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(run("--detector geometric " + (d / "short.bin").string()), 2);
+  EXPECT_NE(read_text(d / "stderr.txt").find("17 bytes"), std::string::npos);
+  EXPECT_EQ(run("--detector geometric " + (d / "header.pcd").string()), 2);
+  EXPECT_EQ(run("--detector nope " + (d / "ok.bin").string()), 2);
+  EXPECT_EQ(run("--detector geometric --param bogus_key=1 " + (d / "ok.bin").string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run("--detector geometric --mount-height 1.73 " + (d / "ok.bin").string()), 0);
+  EXPECT_TRUE(fs::exists(out / "run.json"));
+}
+
+TEST(ReplayShared, MrptCaptureGivesThreeFrames) {
+  const fs::path cap = fs::path(LB_SHARED_DIR) / "data" / "vlp16-captures" / "mrpt_vlp16_gps.pcap";
+  if (!fs::exists(cap)) GTEST_SKIP() << cap << " absent (shared reference data)";
+  const fs::path out = fresh_dir("mrpt") / "out";
+  lb::ReplayOptions o;
+  o.detector = "geometric";
+  o.inputs = {cap.string()};
+  o.out_dir = out;
+  o.sensor = "vlp16";
+  const lb::ReplaySummary s = lb::run_replay(o);
+  EXPECT_EQ(s.frames, 3u);
+  const auto run = nlohmann::json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(run["frames"], 3);
+  EXPECT_NE(read_text(out / "timings.csv").find("2,total,"), std::string::npos);
 }

@@ -2,8 +2,9 @@
 // the ground, bins them into a square grid on the ground plane and returns one axis-aligned
 // box per 8-connected group of occupied cells. It needs only the lidarbench headers.
 //
-// Build: the `lb_example_plugin` target (examples/plugin/CMakeLists.txt) -> lib/liblb_example_plugin.so
-// Use:   detectors: [{plugin: build/lib/liblb_example_plugin.so, name: height_grid,
+// Build: the `lb_example_plugin` target (examples/plugin/CMakeLists.txt) ->
+// lib/liblb_example_plugin.so Use:   detectors: [{plugin: build/lib/liblb_example_plugin.so, name:
+// height_grid,
 //                     params: {cell_m: 0.4, min_height_m: 0.3}}]
 #include <algorithm>
 #include <cmath>
@@ -20,12 +21,12 @@ using CellKey = std::uint64_t;
 using CellMap = std::unordered_map<CellKey, std::vector<std::uint32_t>>;
 
 struct HeightGridConfig {
-  double cell_m = 0.4;         // [m] grid cell edge
-  double min_height_m = 0.3;   // [m] above the ground under the sensor; lower points are ground
-  double max_height_m = 3.0;   // [m] above the ground; higher points (bridges, signs) ignored
-  double min_range_m = 2.0;    // [m] horizontal; closer points are the ego itself
-  double max_range_m = 50.0;   // [m] horizontal
-  int min_points = 5;          // [points] smaller groups are noise
+  double cell_m = 0.4;        // [m] grid cell edge
+  double min_height_m = 0.3;  // [m] above the ground under the sensor; lower points are ground
+  double max_height_m = 3.0;  // [m] above the ground; higher points (bridges, signs) ignored
+  double min_range_m = 2.0;   // [m] horizontal; closer points are the ego itself
+  double max_range_m = 50.0;  // [m] horizontal
+  int min_points = 5;         // [points] smaller groups are noise
 };
 
 double read_number(const lb::DetectorParams& p, const std::string& key, double def) {
@@ -123,8 +124,8 @@ class HeightGridDetector : public lb::Detector {
   }
 
   // Collects the 8-connected group of occupied cells containing `start`.
-  Extent flood(CellKey start, const CellMap& cells,
-               std::unordered_map<CellKey, bool>& seen, const lb::LidarFrame& frame) const {
+  Extent flood(CellKey start, const CellMap& cells, std::unordered_map<CellKey, bool>& seen,
+               const lb::LidarFrame& frame) const {
     Extent e;
     std::vector<CellKey> stack{start};
     seen[start] = true;

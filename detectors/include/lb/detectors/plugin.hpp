@@ -49,9 +49,9 @@ void check_detector_plugin(const std::string& path);
 
 // Defines the three entry points for a Detector subclass `Class` constructible from
 // `const lb::DetectorParams&`.
-#define LB_DEFINE_DETECTOR_PLUGIN(Class)                                                 \
-  LB_PLUGIN_EXPORT int lb_plugin_abi_version() { return LB_PLUGIN_ABI_VERSION; }         \
+#define LB_DEFINE_DETECTOR_PLUGIN(Class)                                                \
+  LB_PLUGIN_EXPORT int lb_plugin_abi_version() { return LB_PLUGIN_ABI_VERSION; }        \
   LB_PLUGIN_EXPORT lb::Detector* lb_create_detector(const lb::DetectorParams* params) { \
-    return new Class(params ? *params : lb::DetectorParams{});                           \
-  }                                                                                      \
+    return new Class(params ? *params : lb::DetectorParams{});                          \
+  }                                                                                     \
   LB_PLUGIN_EXPORT void lb_destroy_detector(lb::Detector* detector) { delete detector; }

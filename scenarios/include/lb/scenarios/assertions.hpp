@@ -15,9 +15,9 @@
 namespace lb {
 
 struct Assertion {
-  std::string detector;        // detector name in results.json "detectors"
-  std::string metric;          // dotted path under detectors.NAME.GT, e.g. "x_loc.std_m"
-  std::string gt = "exact";    // ground truth block: "exact" or "rtk"
+  std::string detector;           // detector name in results.json "detectors"
+  std::string metric;             // dotted path under detectors.NAME.GT, e.g. "x_loc.std_m"
+  std::string gt = "exact";       // ground truth block: "exact" or "rtk"
   std::optional<double> min;      // value >= min   [metric's unit]
   std::optional<double> max;      // value <= max   [metric's unit]
   std::optional<double> max_abs;  // |value| <= max_abs   [metric's unit]

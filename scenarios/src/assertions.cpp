@@ -1,0 +1,198 @@
+// Scenario assertions: reading, evaluation against results.json, the table, the run check.
+#include <cmath>
+#include <cstdio>
+#include <lb/eval/results.hpp>
+#include <lb/scenarios/assertions.hpp>
+#include <lb/scenarios/junit.hpp>
+#include <lb/scenarios/yaml_fields.hpp>
+
+namespace lb {
+namespace {
+
+using nlohmann::json;
+
+std::string num_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+void opt_number(const Fields& f, const char* key, std::optional<double>& out) {
+  if (!f.has(key)) {
+    f.node(key);  // a null value counts as given (and absent)
+    return;
+  }
+  double v = 0.0;
+  f.opt(key, v);
+  if (!std::isfinite(v)) f.fail(key, "must be a finite number");
+  out = v;
+}
+
+Assertion read_one(const Fields& f, const std::string& file, int line) {
+  Assertion a;
+  a.file = file;
+  a.line = line;
+  f.req("detector", a.detector).req("metric", a.metric).opt("gt", a.gt);
+  opt_number(f, "min", a.min);
+  opt_number(f, "max", a.max);
+  opt_number(f, "max_abs", a.max_abs);
+  f.finish();
+  if (a.detector.empty()) f.fail("detector", "must not be empty");
+  if (a.metric.empty() || a.metric.front() == '.' || a.metric.back() == '.' ||
+      a.metric.find("..") != std::string::npos)
+    f.fail("metric", "expected a dotted path such as availability_by_phase.following");
+  if (a.gt != "exact" && a.gt != "rtk") f.fail("gt", "must be exact or rtk");
+  if (!a.min && !a.max && !a.max_abs) f.fail("", "needs at least one of min, max, max_abs");
+  if (a.min && a.max && *a.min > *a.max) f.fail("max", "must not be below min");
+  if (a.max_abs && !(*a.max_abs >= 0)) f.fail("max_abs", "must not be negative");
+  return a;
+}
+
+// Walks a dotted path; a key may itself contain dots ("pr.bev_iou_0.5.ap"), so at each level
+// the longest matching key wins. Array elements are addressed by index ("by_range.0.n").
+const json* find_path(const json& node, const std::string& path) {
+  if (node.is_object()) {
+    for (std::size_t end = path.size(); end != std::string::npos && end > 0;
+         end = path.rfind('.', end - 1)) {
+      const auto it = node.find(path.substr(0, end));
+      if (it == node.end()) continue;
+      if (end == path.size()) return &*it;
+      if (const json* hit = find_path(*it, path.substr(end + 1))) return hit;
+    }
+    return nullptr;
+  }
+  if (node.is_array()) {
+    const std::size_t dot = path.find('.');
+    const std::string head = path.substr(0, dot);
+    if (head.empty() || head.find_first_not_of("0123456789") != std::string::npos) return nullptr;
+    const std::size_t i = std::stoul(head);
+    if (i >= node.size()) return nullptr;
+    return dot == std::string::npos ? &node[i] : find_path(node[i], path.substr(dot + 1));
+  }
+  return nullptr;
+}
+
+std::string key_list(const json& obj) {
+  std::string out;
+  for (auto it = obj.begin(); it != obj.end(); ++it) out += (out.empty() ? "" : ", ") + it.key();
+  return out.empty() ? "none" : out;
+}
+
+// The metric's node, or a failure message in `why`.
+const json* locate(const json& results, const Assertion& a, std::string& why) {
+  if (!results.is_object() || !results.contains("detectors") || !results["detectors"].is_object()) {
+    why = "results have no 'detectors' block";
+    return nullptr;
+  }
+  const json& dets = results["detectors"];
+  if (!dets.contains(a.detector)) {
+    why = "no detector '" + a.detector + "' in the results (detectors: " + key_list(dets) + ")";
+    return nullptr;
+  }
+  const json& det = dets[a.detector];
+  if (!det.is_object() || !det.contains(a.gt) || !det[a.gt].is_object()) {
+    why = "detector '" + a.detector + "' has no '" + a.gt + "' results";
+    return nullptr;
+  }
+  const json* m = find_path(det[a.gt], a.metric);
+  if (!m) why = "no metric '" + a.metric + "' for detector '" + a.detector + "' (" + a.gt + ")";
+  return m;
+}
+
+AssertionResult evaluate_one(const json& results, const Assertion& a) {
+  AssertionResult r{a, false, std::nullopt, ""};
+  const json* m = locate(results, a, r.message);
+  if (!m) return r;
+  if (m->is_null()) {
+    r.message = "metric is null (no data)";
+    return r;
+  }
+  if (!m->is_number()) {
+    r.message = std::string("metric is a ") + m->type_name() + ", not a number";
+    return r;
+  }
+  const double v = m->get<double>();
+  r.value = v;
+  std::string broken;
+  if (a.min && !(v >= *a.min)) broken = num_text(v) + " < min " + num_text(*a.min);
+  if (a.max && !(v <= *a.max)) broken = num_text(v) + " > max " + num_text(*a.max);
+  if (a.max_abs && !(std::abs(v) <= *a.max_abs))
+    broken = "|" + num_text(v) + "| > max_abs " + num_text(*a.max_abs);
+  r.passed = broken.empty();
+  r.message = r.passed ? num_text(v) + " within " + bounds_text(a) : broken;
+  return r;
+}
+
+}  // namespace
+
+std::vector<Assertion> read_assertions(const YAML::Node& list, const std::string& file) {
+  std::vector<Assertion> out;
+  if (!list || list.IsNull()) return out;
+  if (!list.IsSequence()) throw ConfigError(file, yaml_line(list), "assertions", "expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i)
+    out.push_back(read_one(Fields(list[i], file, "assertions[" + std::to_string(i) + "]"), file,
+                           yaml_line(list[i])));
+  return out;
+}
+
+std::vector<AssertionResult> evaluate_assertions(const json& results,
+                                                 const std::vector<Assertion>& assertions) {
+  std::vector<AssertionResult> out;
+  for (const Assertion& a : assertions) out.push_back(evaluate_one(results, a));
+  return out;
+}
+
+std::string bounds_text(const Assertion& a) {
+  std::string out;
+  const auto add = [&out](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+  if (a.min) add(">= " + num_text(*a.min));
+  if (a.max) add("<= " + num_text(*a.max));
+  if (a.max_abs) add("|x| <= " + num_text(*a.max_abs));
+  return out;
+}
+
+std::string assertion_label(const Assertion& a) {
+  return a.detector + "/" + a.gt + " " + a.metric + " " + bounds_text(a);
+}
+
+std::string assertion_table(const std::vector<AssertionResult>& results) {
+  std::string out;
+  char row[512];
+  std::snprintf(row, sizeof row, "%-4s  %-20s %-5s %-36s %-12s %s\n", "", "detector", "gt",
+                "metric", "value", "bounds / why");
+  out += row;
+  int failed = 0;
+  for (const AssertionResult& r : results) {
+    failed += r.passed ? 0 : 1;
+    const std::string value = r.value ? num_text(*r.value) : "-";
+    const std::string why = r.passed ? bounds_text(r.a) : r.message;
+    std::snprintf(row, sizeof row, "%-4s  %-20s %-5s %-36s %-12s %s\n", r.passed ? "ok" : "FAIL",
+                  r.a.detector.c_str(), r.a.gt.c_str(), r.a.metric.c_str(), value.c_str(),
+                  why.c_str());
+    out += row;
+  }
+  out += std::to_string(results.size() - failed) + " of " + std::to_string(results.size()) +
+         " assertions passed\n";
+  return out;
+}
+
+int check_run_assertions(const std::filesystem::path& run_dir,
+                         const std::vector<Assertion>& assertions, const std::string& suite_name) {
+  json results;
+  std::string unreadable;
+  try {
+    results = eval::read_json_file(run_dir / eval::kResultsJson);
+  } catch (const std::exception& e) {
+    unreadable = e.what();
+  }
+  std::vector<AssertionResult> rs = evaluate_assertions(results, assertions);
+  if (!unreadable.empty())
+    for (AssertionResult& r : rs) r.message = "no results: " + unreadable;
+  if (!rs.empty()) std::fputs(assertion_table(rs).c_str(), stdout);
+  write_junit_xml(run_dir / "junit.xml", suite_name, rs);
+  for (const AssertionResult& r : rs)
+    if (!r.passed) return 1;
+  return 0;
+}
+
+}  // namespace lb

@@ -16,6 +16,7 @@ struct DetectArgs {
   std::string detector, config, sensor, out, labels, calib;
   std::vector<std::string> params, inputs;
   std::optional<double> mount_height_m;
+  double camera_fov_deg = 90.0;
 };
 
 ReplayOptions to_options(const DetectArgs& a) {
@@ -35,6 +36,7 @@ ReplayOptions to_options(const DetectArgs& a) {
   o.out_dir = a.out;
   o.labels_dir = a.labels;
   o.calib_dir = a.calib;
+  o.camera_fov_deg = a.camera_fov_deg;
   return o;
 }
 
@@ -55,12 +57,16 @@ void add_detect_command(CLI::App& root) {
   c->add_option("inputs", a->inputs, "cloud files and folders (sorted)")->required();
   c->add_option("--out", a->out, "output folder (created; must not hold files)")->required();
   c->add_option("--detector", a->detector, "registered detector name, e.g. geometric");
-  c->add_option("--param", a->params, "detector parameter key=value (repeatable)");
+  c->add_option("--param", a->params, "detector parameter key=value (repeatable)")
+      ->allow_extra_args(false);  // one value per --param, so INPUTs may follow
   c->add_option("--config", a->config, "YAML: detector: {name, params}, sensor, mount_height_m");
   c->add_option("--sensor", a->sensor, "LiDAR model (vlp16, hdl64e, ... or a YAML path)");
   c->add_option("--mount-height", a->mount_height_m, "sensor height over the ground [m]");
   c->add_option("--labels", a->labels, "KITTI label_2 folder (NNNNNN.txt per input stem)");
   c->add_option("--calib", a->calib, "KITTI calib folder (NNNNNN.txt per input stem)");
+  c->add_option("--camera-fov", a->camera_fov_deg,
+                "with labels: score only detections within this camera FOV [deg]; 0 = all")
+      ->check(CLI::Range(0.0, 360.0));
   c->callback([a] { run_detect(*a); });
 }
 

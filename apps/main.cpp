@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <lb/core/error.hpp>
 
+#include "cmd_detect.hpp"
 #include "cmd_report.hpp"
 #include "commands.hpp"
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   lb::app::add_pcap_commands(root);
   lb::app::add_lidar_commands(root);
   lb::app::add_report_commands(root);
+  lb::app::add_detect_command(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {
     root.parse(argc, argv);

@@ -2,6 +2,7 @@
 // elevation, KITTI label/calib conversion, a detect run with scoring, malformed inputs.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +16,6 @@
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "geometric_scene.hpp"
 
@@ -118,8 +118,8 @@ TEST(ReplayInputs, KittiBinIntensityScalesDetected) {
     const auto rf = lb::read_replay_input(in, {});
     ASSERT_EQ(rf.size(), 1u);
     ASSERT_EQ(rf[0].frame.points.size(), 3u);
-    EXPECT_EQ(*rf[0].intensity_scale, in.path.stem() == "unit" ? lb::IntensityScale::kUnit
-                                                               : lb::IntensityScale::k255);
+    EXPECT_EQ(*rf[0].intensity_scale,
+              in.path.stem() == "unit" ? lb::IntensityScale::kUnit : lb::IntensityScale::k255);
     EXPECT_FLOAT_EQ(rf[0].frame.points[1].intensity, 100.0f) << in.path;
     EXPECT_FLOAT_EQ(rf[0].frame.points[2].intensity, 255.0f) << in.path;
     EXPECT_FLOAT_EQ(rf[0].frame.points[1].y, 2.0f);
@@ -243,7 +243,11 @@ TEST(ReplayRun, DetectsTheVanAndScoresAgainstLabels) {
   fs::create_directories(d / "velodyne");
   fs::create_directories(d / "label_2");
   fs::create_directories(d / "calib");
-  const lb::LidarFrame f = van_frame();
+  // A second, unlabelled van behind the sensor: outside the camera's view, so not scored.
+  lb::test::SyntheticScene scene;
+  scene.boxes.push_back(lb::test::van(10.0, 3.0, 0.0));
+  scene.boxes.push_back(lb::test::van(-12.0, 0.0, 0.0, 2));
+  const lb::LidarFrame f = lb::test::cast_vlp16(scene);
   for (const char* stem : {"000000", "000001"}) {
     lb::write_kitti_bin(f, d / "velodyne" / (std::string(stem) + ".bin"));
     write_text(d / "calib" / (std::string(stem) + ".txt"), calib_text({0, 0, 0}));
@@ -259,15 +263,17 @@ TEST(ReplayRun, DetectsTheVanAndScoresAgainstLabels) {
   EXPECT_TRUE(s.scored);
   std::istringstream lines(read_text(d / "out" / "detections.jsonl"));
   std::string line;
-  int near_van = 0;
+  int near_van = 0, behind = 0;
   while (std::getline(lines, line)) {
     const auto j = nlohmann::json::parse(line);
     const Eigen::Vector2d c(j["centre"][0].get<double>(), j["centre"][1].get<double>());
     if ((c - Eigen::Vector2d(10.0, 3.0)).norm() < 1.5) ++near_van;
+    if ((c - Eigen::Vector2d(-12.0, 0.0)).norm() < 3.0) ++behind;
     EXPECT_TRUE(j["yaw"].is_null());  // the paper's detector has axis-aligned boxes
     EXPECT_GT(j["points"].get<int>(), 0);
   }
   EXPECT_EQ(near_van, 2);
+  EXPECT_EQ(behind, 2);  // detected and written, but not scored
   EXPECT_NE(read_text(d / "out" / "timings.csv").find("0,ground,"), std::string::npos);
   const auto run = nlohmann::json::parse(read_text(d / "out" / "run.json"));
   EXPECT_EQ(run["status"], "complete");
@@ -276,6 +282,7 @@ TEST(ReplayRun, DetectsTheVanAndScoresAgainstLabels) {
   const auto& ex = res["detectors"]["geometric"]["exact"];
   EXPECT_EQ(ex["hits"], 2);
   EXPECT_EQ(ex["misses"], 0);
+  EXPECT_EQ(ex["false_positives"], 0);
   const auto& bins = res["replay"]["range_errors"]["geometric"];
   EXPECT_EQ(bins[1]["gt"], 2);  // the van at 10.4 m lies in [10, 20)
   EXPECT_EQ(bins[1]["matched"], 2);
@@ -311,9 +318,12 @@ TEST(ReplayRun, MalformedInputsAreConfigErrorsAndLeaveNoFolder) {
             std::string::npos);
   EXPECT_NE(config_error(geometric_options({(d / "header.pcd").string()}, out)).find("PCD"),
             std::string::npos);
-  EXPECT_NE(config_error(geometric_options({(d / "truncated.pcap").string()}, out))
-                .find("truncated"),
+  write_text(d / "text.pcd", "not a pcd\n");  // PCL 1.13 itself crashes on this one
+  EXPECT_NE(config_error(geometric_options({(d / "text.pcd").string()}, out)).find("PCD header"),
             std::string::npos);
+  EXPECT_NE(
+      config_error(geometric_options({(d / "truncated.pcap").string()}, out)).find("truncated"),
+      std::string::npos);
   lb::ReplayOptions o = geometric_options({(d / "good.pcap").string()}, out);
   o.detector = "no_such_detector";
   EXPECT_NE(config_error(o).find("unknown detector 'no_such_detector'"), std::string::npos);
@@ -367,8 +377,8 @@ TEST(ReplayCli, BadInputsExitTwoWithoutOutput) {
   lb::write_kitti_bin(one, d / "ok.bin");
   const fs::path out = d / "out";
   const auto run = [&](const std::string& args) {
-    const std::string cmd = bin + " detect " + args + " --out " + out.string() + " 2> " +
-                            (d / "stderr.txt").string();
+    const std::string cmd =
+        bin + " detect " + args + " --out " + out.string() + " 2> " + (d / "stderr.txt").string();
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
@@ -377,9 +387,16 @@ TEST(ReplayCli, BadInputsExitTwoWithoutOutput) {
   EXPECT_EQ(run("--detector geometric " + (d / "header.pcd").string()), 2);
   EXPECT_EQ(run("--detector nope " + (d / "ok.bin").string()), 2);
   EXPECT_EQ(run("--detector geometric --param bogus_key=1 " + (d / "ok.bin").string()), 2);
+  EXPECT_NE(read_text(d / "stderr.txt").find("bogus_key: unknown"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(run("--detector geometric --mount-height 1.73 " + (d / "ok.bin").string()), 0);
-  EXPECT_TRUE(fs::exists(out / "run.json"));
+  write_text(d / "detect.yaml", "detector: {name: geometric, params: {tracking: false}}\n");
+  EXPECT_EQ(run("--config " + (d / "detect.yaml").string() + " --mount-height 1.73 " +
+                (d / "ok.bin").string() + " " + (d / "ok.bin").string()),
+            0);
+  const auto info = nlohmann::json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(info["frames"], 2);
+  EXPECT_EQ(info["mount_height_m"], 1.73);
+  EXPECT_EQ(info["detector"]["params"]["tracking"], "false");
 }
 
 TEST(ReplayShared, MrptCaptureGivesThreeFrames) {

@@ -54,7 +54,7 @@ std::string error_of(const std::string& from, const std::string& to) {
 
 TEST(Scenario, ShippedScenariosLoad) {
   for (const char* f : {"monza_serraglio_parabolica", "following", "overtake_left",
-                        "target_overtakes", "full_lap"}) {
+                        "target_overtakes", "full_lap", "side_by_side"}) {
     const lb::ScenarioConfig c = lb::load_scenario_file(kSrc + "/scenarios/" + f + ".yaml");
     EXPECT_EQ(c.vehicles.size(), 2u) << f;
     EXPECT_GT(c.duration_s, 0) << f;

@@ -102,6 +102,22 @@ TEST(Traffic, TargetOvertakesTheEgo) {
   EXPECT_EQ(s.order_swaps, 1);
 }
 
+TEST(Traffic, SideBySideIsHeld) {
+  const auto s = run("side_by_side.yaml", tmp("side_by_side"));
+  EXPECT_EQ(s.collisions, 0u);
+  std::ifstream ph(s.out_dir / "phases.csv");
+  std::string line;
+  std::getline(ph, line);
+  int late = 0, beside = 0;
+  while (std::getline(ph, line)) {
+    if (std::stod(line.substr(0, line.find(','))) < 12.0) continue;  // closing in
+    ++late;
+    beside += line.find(",side_by_side") != std::string::npos;
+  }
+  ASSERT_GT(late, 300);
+  EXPECT_GT(beside, 0.95 * late);
+}
+
 TEST(Traffic, PaperScenarioHasExactlyTwoSwapsAndAllPhases) {
   const auto s = run("monza_serraglio_parabolica.yaml", tmp("paper"));
   EXPECT_EQ(s.collisions, 0u);

@@ -29,9 +29,8 @@ namespace {
 
 std::optional<CloudFormat> format_of(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
-    return static_cast<char>(std::tolower(c));
-  });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".pcap") return CloudFormat::kPcap;
   if (ext == ".pcd") return CloudFormat::kPcd;
   if (ext == ".bin") return CloudFormat::kKittiBin;
@@ -76,7 +75,10 @@ std::vector<ReplayInput> discover_inputs(const std::vector<std::string>& paths) 
   }
   if (out.empty()) throw ConfigError("(command line)", 0, "INPUT", "no input files");
   for (const ReplayInput& in : out)
-    if (in.format == CloudFormat::kKittiBin) check_bin_size(in.path);
+    if (in.format == CloudFormat::kKittiBin)
+      check_bin_size(in.path);
+    else if (in.format == CloudFormat::kPcd)
+      check_pcd_header(in.path);
   return out;
 }
 

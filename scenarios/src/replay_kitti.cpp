@@ -44,8 +44,9 @@ KittiCalib read_kitti_calib(const fs::path& file) {
     auto v = numbers_of(line.substr(colon + 1), file.string(), n, key);
     const std::size_t want = key == "R0_rect" ? 9 : 12;
     if (v.size() != want)
-      throw ConfigError(file.string(), n, key,
-                        std::to_string(want) + " numbers expected, got " + std::to_string(v.size()));
+      throw ConfigError(
+          file.string(), n, key,
+          std::to_string(want) + " numbers expected, got " + std::to_string(v.size()));
     (key == "R0_rect" ? r0 : tr) = std::move(v);
   }
   if (!tr) throw ConfigError(file.string(), 0, "Tr_velo_to_cam", "missing");
@@ -112,6 +113,12 @@ Box3 kitti_box_velo(const KittiLabel& label, const KittiCalib& calib) {
   // z (up) from x (forward): yaw = -rotation_y - pi/2, wrapped into (-pi, pi].
   b.yaw_rad = std::remainder(-label.rotation_y_rad - M_PI / 2.0, 2.0 * M_PI);
   return b;
+}
+
+bool in_camera_fov(const Eigen::Vector3d& p_velo, const KittiCalib& calib, double fov_deg) {
+  if (fov_deg <= 0.0) return true;
+  const Eigen::Vector3d c = calib.R0_rect * (calib.T_cam_velo * p_velo);
+  return c.z() > 0.0 && std::abs(std::atan2(c.x(), c.z())) <= fov_deg / 2.0 * M_PI / 180.0;
 }
 
 std::vector<eval::GtObject> replay_ground_truth(const std::vector<KittiLabel>& labels,

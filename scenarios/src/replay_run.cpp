@@ -2,6 +2,7 @@
 // complete (docs/replay.md).
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
 #include <chrono>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
@@ -10,7 +11,6 @@
 #include <lb/scenarios/replay.hpp>
 #include <memory>
 #include <set>
-#include <spdlog/spdlog.h>
 
 namespace lb {
 namespace fs = std::filesystem;
@@ -102,7 +102,10 @@ nlohmann::json run_info(const ReplayOptions& o, const Prepared& p) {
   j["inputs"] = nlohmann::json::array();
   for (const auto& in : p.inputs)
     j["inputs"].push_back({{"path", in.path.string()}, {"format", to_string(in.format)}});
-  if (p.scored) j["labels"] = {{"labels", o.labels_dir.string()}, {"calib", o.calib_dir.string()}};
+  if (p.scored)
+    j["labels"] = {{"labels", o.labels_dir.string()},
+                   {"calib", o.calib_dir.string()},
+                   {"camera_fov_deg", o.camera_fov_deg}};
   return j;
 }
 
@@ -144,8 +147,8 @@ void process_frame(RunState& s, const ReplayOptions& o, Detector& det, ReplayFra
     df.failed = true;
     ++s.failed;
   }
-  df.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+  df.frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   for (const Obstacle& ob : df.obstacles)
     s.jsonl->stream() << obstacle_json(s.frame, rf, ob).dump() << '\n';
   s.obstacles += df.obstacles.size();
@@ -155,18 +158,23 @@ void process_frame(RunState& s, const ReplayOptions& o, Detector& det, ReplayFra
   if (rf.intensity_scale) s.scales.insert(to_string(*rf.intensity_scale));
   if (s.evaluator) {
     const std::string name = rf.source.stem().string() + ".txt";
-    const auto gt = replay_ground_truth(read_kitti_labels(o.labels_dir / name),
-                                        read_kitti_calib(o.calib_dir / name), rf.frame);
+    const KittiCalib calib = read_kitti_calib(o.calib_dir / name);
+    const auto gt = replay_ground_truth(read_kitti_labels(o.labels_dir / name), calib, rf.frame);
+    // Only detections the camera could see are scored: KITTI labels nothing outside its view.
+    eval::DetectorFrame scored = df;
+    scored.obstacles.clear();
+    for (const Obstacle& ob : df.obstacles)
+      if (in_camera_fov(ob.centre, calib, o.camera_fov_deg)) scored.obstacles.push_back(ob);
     eval::EvalFrame ef;
     ef.frame = s.frame;
     // .pcd/.bin carry no time: frames are taken 0.1 s apart (a 10 Hz sensor, as KITTI's).
     ef.t_s = rf.frame.t_end_s > 0 ? rf.frame.t_end_s : 0.1 * double(s.frame);
     ef.gt = gt;
-    ef.detections[o.detector] = df;
+    ef.detections[o.detector] = scored;
     s.evaluator->add(ef);
-    s.ranges->add(gt, df.obstacles);
+    s.ranges->add(gt, scored.obstacles);
     if (s.frame == 0 || s.frame == n_inputs / 2 || s.frame + 1 == n_inputs)
-      add_snapshot(s, ef.t_s, rf.frame, gt, o.detector, df.obstacles);
+      add_snapshot(s, ef.t_s, rf.frame, gt, o.detector, scored.obstacles);
   }
   ++s.frame;
 }

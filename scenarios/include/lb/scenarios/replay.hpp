@@ -26,9 +26,14 @@ struct ReplayInput {
 
 // Files as given, folders expanded to their .pcap/.pcd/.bin files (sorted by name, not
 // recursive). ConfigError for a missing path, an unknown extension, a folder without clouds,
-// no inputs at all, or a .bin whose size is not a multiple of 16 bytes (checked here, cheaply,
-// so a bad run stops before anything is written).
+// no inputs at all, a .bin whose size is not a multiple of 16 bytes or a .pcd with a bad
+// header (checked here, cheaply, so a bad run stops before anything is written).
 std::vector<ReplayInput> discover_inputs(const std::vector<std::string>& paths);
+
+// ConfigError (file, line, field) for a PCD header that is not v0.7-shaped: unknown keys,
+// FIELDS/SIZE/TYPE/COUNT of different lengths, WIDTH/HEIGHT/POINTS not whole numbers, no DATA.
+// discover_inputs() runs it on every .pcd (PCL's reader crashes on some bad headers).
+void check_pcd_header(const std::filesystem::path& file);
 
 // Intensity of KITTI .bin files: read_kitti_bin() scales the stored float by 255. The stored
 // values are taken as 0..1 when their maximum is <= 1.0 (so the scaled maximum <= 255), else as
@@ -103,6 +108,10 @@ class RangeErrorAccumulator {
   std::vector<Bin> bins_;
 };
 
+// Whether a LiDAR-frame point lies in front of the rectified camera within a horizontal field
+// of view (full angle [deg]; <= 0: everywhere). KITTI labels only objects seen by the camera.
+bool in_camera_fov(const Eigen::Vector3d& p_velo, const KittiCalib& calib, double fov_deg);
+
 // Ground truth of one labelled frame; n_points = points inside each box.
 std::vector<eval::GtObject> replay_ground_truth(const std::vector<KittiLabel>& labels,
                                                 const KittiCalib& calib, const LidarFrame& frame);
@@ -115,7 +124,8 @@ struct ReplayOptions {
   std::vector<std::string> inputs;       // files and folders
   std::filesystem::path out_dir;
   std::filesystem::path labels_dir, calib_dir;  // both or neither
-  std::string config_file;                      // the --config file ("" none)
+  double camera_fov_deg = 90.0;  // scored detections: centre within this camera FOV [deg]; 0 all
+  std::string config_file;       // the --config file ("" none)
 };
 
 // Fills `out` from a --config YAML (detector: {name, params}, sensor, mount_height_m);

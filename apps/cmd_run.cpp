@@ -1,5 +1,7 @@
 // `lidarbench run [SCENARIO] [--out DIR]`: the default scenario (the paper's run) end to end.
 #include <cstdio>
+#include <lb/core/error.hpp>
+#include <lb/scenarios/assertions.hpp>
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <memory>
@@ -26,6 +28,9 @@ void run_command(const RunArgs& a) {
               "%zu collisions -> %s\n",
               cfg.name.c_str(), s.sim_time_s, s.wall_s, s.ticks, s.lidar_frames, s.order_swaps,
               s.collisions, s.out_dir.string().c_str());
+  // Scenario CI: the pass/fail table, junit.xml, and exit 1 when any check fails.
+  if (!cfg.assertions.empty() && check_run_assertions(s.out_dir, cfg.assertions, cfg.name) != 0)
+    throw RuntimeError(cfg.name + ": assertions failed");
 }
 
 }  // namespace

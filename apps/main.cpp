@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <lb/core/error.hpp>
 
+#include "cmd_ci.hpp"
 #include "cmd_detect.hpp"
 #include "cmd_report.hpp"
 #include "commands.hpp"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   lb::app::add_lidar_commands(root);
   lb::app::add_report_commands(root);
   lb::app::add_detect_command(root);
+  lb::app::add_ci_command(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {
     root.parse(argc, argv);

@@ -103,8 +103,8 @@ class HeightGridDetector : public lb::Detector {
       lb::Obstacle o;
       o.id = static_cast<int>(out.obstacles.size());
       o.centre = {(e.x_min + e.x_max) / 2, (e.y_min + e.y_max) / 2, (ground_z + e.z_max) / 2};
-      o.length_m = e.x_max - e.x_min + cfg_.cell_m / 2;
-      o.width_m = e.y_max - e.y_min + cfg_.cell_m / 2;
+      o.length_m = e.x_max - e.x_min;  // the points' extent: no padding by the cell size
+      o.width_m = e.y_max - e.y_min;
       o.height_m = e.z_max - ground_z;
       o.point_indices = e.points;
       out.obstacles.push_back(std::move(o));

@@ -1,4 +1,5 @@
 // Scenario assertions: reading, evaluation against results.json, the table, the run check.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <lb/eval/results.hpp>
@@ -133,6 +134,20 @@ std::vector<Assertion> read_assertions(const YAML::Node& list, const std::string
     out.push_back(read_one(Fields(list[i], file, "assertions[" + std::to_string(i) + "]"), file,
                            yaml_line(list[i])));
   return out;
+}
+
+void check_assertion_detectors(const std::vector<Assertion>& assertions,
+                               const std::vector<std::string>& detector_names) {
+  for (std::size_t i = 0; i < assertions.size(); ++i) {
+    const Assertion& a = assertions[i];
+    if (std::find(detector_names.begin(), detector_names.end(), a.detector) != detector_names.end())
+      continue;
+    std::string known;
+    for (const std::string& n : detector_names) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError(a.file, a.line, "assertions[" + std::to_string(i) + "].detector",
+                      "no detector '" + a.detector + "' in this scenario (detectors: " +
+                          (known.empty() ? "none" : known) + ")");
+  }
 }
 
 std::vector<AssertionResult> evaluate_assertions(const json& results,

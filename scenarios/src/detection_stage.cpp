@@ -4,6 +4,7 @@
 #include <chrono>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/detectors/plugin.hpp>
 #include <lb/eval/report.hpp>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -37,7 +38,9 @@ DetectionStage::DetectionStage(const ScenarioConfig& cfg, const std::filesystem:
   if (cfg.outputs.gt) gt_csv_ = std::make_unique<GtCsvWriter>(dir_ / "gt.csv");
   if (!cfg.detectors.empty()) std::filesystem::create_directories(dir_ / "detections");
   for (const DetectorSpec& d : cfg.detectors) {
-    Entry e{d.name, detector_registry().create(d.name, d.params),
+    Entry e{d.name,
+            d.plugin.empty() ? detector_registry().create(d.name, d.params)
+                             : load_detector_plugin(d.plugin, d.name, d.params),
             std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl"))};
     detectors_.push_back(std::move(e));
   }

@@ -3,6 +3,9 @@
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
+#include <filesystem>
+#include <lb/detectors/detector.hpp>
+#include <lb/detectors/plugin.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -125,6 +128,36 @@ void read_start(const Fields& f, ScenarioConfig& cfg, const Track& track) {
   cfg.start_s_m = wrap_s(s_m + offset_m, track.length_m());
 }
 
+// The track a scenario names; a missing track is an error of the scenario's `track` field.
+Track load_scenario_track(const Fields& f, const std::string& name) {
+  const std::string path = default_track_path(name);
+  if (!std::filesystem::is_regular_file(path))
+    f.fail("track", "no track '" + name + "' (" + path + ": no such file)");
+  return Track(load_track_file(path));
+}
+
+// Every detector must exist and accept its parameters before anything runs.
+void check_detector(const Fields& f, const std::string& field, const DetectorSpec& d) {
+  if (!d.plugin.empty()) {
+    try {
+      check_detector_plugin(d.plugin);
+      load_detector_plugin(d.plugin, d.name, d.params);
+    } catch (const std::exception& e) {
+      f.fail(field, e.what());
+    }
+    return;
+  }
+  if (!detector_registry().has(d.name))
+    f.fail(field, "unknown detector '" + d.name + "'");
+  try {
+    detector_registry().create(d.name, d.params);
+  } catch (const std::invalid_argument& e) {
+    f.fail(field, e.what());
+  } catch (const std::exception& e) {
+    f.fail(field, std::string("detector '") + d.name + "': " + e.what());
+  }
+}
+
 void read_detectors(const Fields& f, ScenarioConfig& cfg) {
   const YAML::Node list = f.node("detectors");
   if (!list) return;
@@ -135,7 +168,7 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
       d.name = list[i].as<std::string>();
     } else {
       const Fields df(list[i], f.file(), "detectors[" + std::to_string(i) + "]");
-      df.req("name", d.name);
+      df.req("name", d.name).opt("plugin", d.plugin);
       const YAML::Node params = df.node("params");
       if (params && !params.IsMap()) df.fail("params", "expected a mapping");
       for (auto it = params.begin(); params && it != params.end(); ++it) {
@@ -144,6 +177,7 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
       }
       df.finish();
     }
+    check_detector(f, "detectors", d);
     cfg.detectors.push_back(d);
   }
 }
@@ -204,7 +238,7 @@ ScenarioConfig load_scenario_file(const std::string& path) {
   if (!(cfg.traffic.step_s > 0 && cfg.traffic.step_s <= 1.0)) f.fail("step_s", "must be in (0, 1]");
   if (!(cfg.traffic.lane_change_duration_s > 0)) f.fail("lane_change_duration_s", "must be positive");
   cfg.traffic.seed = cfg.seed;
-  const Track track(load_track_file(default_track_path(cfg.track)));
+  const Track track = load_scenario_track(f, cfg.track);
   read_start(f, cfg, track);
   const YAML::Node vs = f.node("vehicles");
   if (!vs || !vs.IsSequence() || vs.size() == 0) f.fail("vehicles", "expected a non-empty list");
@@ -213,8 +247,11 @@ ScenarioConfig load_scenario_file(const std::string& path) {
                                         cfg, track));
   read_detectors(f, cfg);
   read_outputs(f, cfg);
+  std::vector<std::string> names;
+  for (const DetectorSpec& d : cfg.detectors) names.push_back(d.name);
+  check_assertion_detectors(cfg.assertions, names);
   read_sensors(f, cfg);
-  f.node("assertions");  // read by the assertion loader (scenario CI)
+  cfg.assertions = read_assertions(f.node("assertions"), path);
   f.finish();
   check_references(f, cfg);
   return cfg;

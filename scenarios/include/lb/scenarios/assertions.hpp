@@ -36,6 +36,11 @@ struct AssertionResult {
 // ConfigError "file:line: field 'assertions[2].min': why" (exit 2).
 std::vector<Assertion> read_assertions(const YAML::Node& list, const std::string& file);
 
+// For the scenario loader: every assertion names one of the scenario's detectors, else
+// ConfigError "file:line: field 'assertions[i].detector': no detector 'x' in this scenario".
+void check_assertion_detectors(const std::vector<Assertion>& assertions,
+                               const std::vector<std::string>& detector_names);
+
 // Checks each assertion against results.json contents. A missing detector, block or metric,
 // or a null or non-number value, fails that assertion with a message; never throws.
 std::vector<AssertionResult> evaluate_assertions(const nlohmann::json& results,

@@ -2,6 +2,7 @@
 // A scenario: where and how long to drive, who drives how, which sensors and detectors run,
 // what is written and what is asserted. Filled and validated by load_scenario_file().
 #include <cstdint>
+#include <lb/scenarios/assertions.hpp>
 #include <lb/sensors/gnss.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sim/traffic.hpp>
@@ -22,6 +23,7 @@ struct OutputConfig {
 
 struct DetectorSpec {
   std::string name;                           // registry name, e.g. "geometric"
+  std::string plugin;                         // shared library path ("" = built-in detector)
   std::map<std::string, std::string> params;  // detector parameters (validated by the factory)
 };
 
@@ -42,6 +44,7 @@ struct ScenarioConfig {
   std::vector<GnssConfig> gnss;       // one per vehicle, in the order of `vehicles`
   std::vector<DetectorSpec> detectors;
   OutputConfig outputs;
+  std::vector<Assertion> assertions;  // checks on results.json after the run (scenario CI)
 };
 
 }  // namespace lb

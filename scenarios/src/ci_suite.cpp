@@ -1,0 +1,243 @@
+// Scenario CI: a pool of `run` processes (fork/exec), then assertions and a JUnit report.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <lb/core/error.hpp>
+#include <lb/eval/results.hpp>
+#include <lb/scenarios/ci_suite.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
+#include <lb/scenarios/yaml_fields.hpp>
+#include <map>
+#include <sstream>
+#include <thread>
+
+namespace lb {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    if (!fs::is_directory(in)) {
+      files.push_back(in);  // a missing file is reported by the scenario loader
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(in))
+      if (e.is_regular_file() &&
+          (e.path().extension() == ".yaml" || e.path().extension() == ".yml"))
+        found.push_back(e.path().string());
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+// A started run process.
+struct Child {
+  std::size_t index = 0;
+  pid_t pid = -1;
+  Clock::time_point start;
+};
+
+pid_t spawn(const std::string& exe, const CiScenario& s, const fs::path& run_dir) {
+  fs::create_directories(run_dir);
+  // A previous suite's files must not stand in for this run's.
+  fs::remove(run_dir / eval::kResultsJson);
+  fs::remove(run_dir / "junit.xml");
+  const std::string log = (run_dir / "ci.log").string();
+  std::vector<std::string> args = {exe, "run", s.file, "--out", run_dir.string(), "--quiet"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw RuntimeError("ci: cannot fork: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    // Child: its own process group (a timeout kills it and anything it started), output to
+    // the run's log. Only async-signal-safe calls from here on.
+    setpgid(0, 0);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);  // also here, so a kill never races the child's own call
+  return pid;
+}
+
+int decode_status(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+std::string tail_lines(const fs::path& file, std::size_t n) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::string out;
+  for (std::size_t i = lines.size() > n ? lines.size() - n : 0; i < lines.size(); ++i)
+    out += lines[i] + "\n";
+  return out;
+}
+
+// After the process ended: assertions from results.json and the verdict.
+void judge(CiRunResult& r, const fs::path& run_dir) {
+  nlohmann::json results;
+  try {
+    results = eval::read_json_file(run_dir / eval::kResultsJson);
+    r.has_results = true;
+  } catch (const std::exception& e) {
+    r.failure = std::string("no results: ") + e.what();
+  }
+  r.assertions = evaluate_assertions(results, r.scenario.assertions);
+  if (!r.has_results)
+    for (AssertionResult& a : r.assertions) a.message = r.failure;
+  const bool any_failed = std::any_of(r.assertions.begin(), r.assertions.end(),
+                                      [](const AssertionResult& a) { return !a.passed; });
+  // A run that checks its own assertions exits 1 when one fails: that is not a crash.
+  r.run_ok =
+      !r.timed_out && r.has_results && (r.exit_code == 0 || (r.exit_code == 1 && any_failed));
+  if (r.timed_out)
+    r.failure = "timed out after " + std::to_string(static_cast<int>(r.wall_s)) + " s";
+  else if (!r.run_ok && r.exit_code != 0)
+    r.failure = "exit code " + std::to_string(r.exit_code) +
+                (r.exit_code > 128 ? " (signal " + std::to_string(r.exit_code - 128) + ")" : "");
+  else if (r.run_ok)
+    r.failure.clear();
+  r.passed = r.run_ok && !any_failed;
+  r.log_tail = tail_lines(run_dir / "ci.log", 20);
+}
+
+void print_done(const CiRunResult& r, std::size_t done, std::size_t total) {
+  std::printf("[%zu/%zu] %-28s %s (%.1f s)%s%s\n", done, total, r.scenario.name.c_str(),
+              r.passed ? "PASS" : "FAIL", r.wall_s, r.failure.empty() ? "" : ": ",
+              r.failure.c_str());
+  std::fflush(stdout);
+}
+
+// Polls the running children; returns those that ended (and reaps them).
+void reap(std::vector<Child>& running, std::vector<CiRunResult>& runs, const CiOptions& opt,
+          std::size_t& done) {
+  for (auto it = running.begin(); it != running.end();) {
+    CiRunResult& r = runs[it->index];
+    int status = 0;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
+    pid_t got = waitpid(it->pid, &status, WNOHANG);
+    if (got == 0 && opt.timeout_s > 0 && elapsed > opt.timeout_s) {
+      kill(-it->pid, SIGKILL);  // the child's own process group
+      got = waitpid(it->pid, &status, 0);
+      r.timed_out = true;
+    }
+    if (got == 0) {
+      ++it;
+      continue;
+    }
+    r.exit_code = got > 0 ? decode_status(status) : -1;
+    r.wall_s = elapsed;
+    judge(r, opt.out_dir / r.scenario.name);
+    if (opt.progress) print_done(r, ++done, runs.size());
+    it = running.erase(it);
+  }
+}
+
+}  // namespace
+
+std::vector<CiScenario> collect_ci_scenarios(const std::vector<std::string>& inputs) {
+  std::vector<CiScenario> out;
+  std::map<std::string, std::string> seen;  // name -> file
+  const std::vector<std::string> files = expand_inputs(inputs);
+  if (files.empty())
+    throw ConfigError(inputs.empty() ? "" : inputs.front(), 0, "", "no scenario files");
+  for (const std::string& file : files) {
+    const ScenarioConfig cfg = load_scenario_file(file);  // validates the whole file
+    CiScenario s{file, cfg.name, read_assertions(load_yaml_file(file)["assertions"], file)};
+    const auto [it, fresh] = seen.emplace(s.name, file);
+    if (!fresh)
+      throw ConfigError(file, 0, "name",
+                        "scenario name '" + s.name + "' is also used by " + it->second +
+                            " (run folders would collide)");
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+CiReport run_ci_suite(const std::vector<CiScenario>& scenarios, const CiOptions& opt) {
+  CiReport report;
+  for (const CiScenario& s : scenarios) {
+    report.runs.emplace_back();
+    report.runs.back().scenario = s;
+  }
+  fs::create_directories(opt.out_dir);
+  std::vector<Child> running;
+  std::size_t next = 0, done = 0;
+  const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
+  while (next < scenarios.size() || !running.empty()) {
+    while (next < scenarios.size() && running.size() < jobs) {
+      const fs::path run_dir = opt.out_dir / scenarios[next].name;
+      running.push_back(Child{next, spawn(opt.exe, scenarios[next], run_dir), Clock::now()});
+      ++next;
+    }
+    reap(running, report.runs, opt, done);
+    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (const CiRunResult& r : report.runs) report.exit_code |= r.passed ? 0 : 1;
+  write_junit_xml(opt.out_dir / "junit.xml", ci_junit_suites(report));
+  return report;
+}
+
+std::vector<JunitSuite> ci_junit_suites(const CiReport& report) {
+  std::vector<JunitSuite> suites;
+  for (const CiRunResult& r : report.runs) {
+    JunitSuite s = assertion_suite(r.scenario.name, r.assertions);
+    s.time_s = r.wall_s;
+    JunitCase run{"run", r.scenario.name, r.wall_s, std::nullopt, "", ""};
+    if (!r.run_ok) {
+      run.failure = r.failure.empty() ? "run failed" : r.failure;
+      run.details = r.scenario.file + ": " + *run.failure + "\n" + r.log_tail;
+    }
+    s.cases.insert(s.cases.begin(), run);
+    suites.push_back(std::move(s));
+  }
+  return suites;
+}
+
+std::string ci_summary_table(const CiReport& report) {
+  std::ostringstream out;
+  char row[512];
+  std::snprintf(row, sizeof row, "%-4s  %-28s %-10s %9s  %s\n", "", "scenario", "assertions",
+                "wall [s]", "why");
+  out << row;
+  int passed = 0;
+  for (const CiRunResult& r : report.runs) {
+    const auto ok = std::count_if(r.assertions.begin(), r.assertions.end(),
+                                  [](const AssertionResult& a) { return a.passed; });
+    std::string why = r.failure;
+    for (const AssertionResult& a : r.assertions)
+      if (!a.passed && r.has_results)
+        why += (why.empty() ? "" : "; ") + assertion_label(a.a) + ": " + a.message;
+    const std::string counts = std::to_string(ok) + "/" + std::to_string(r.assertions.size());
+    std::snprintf(row, sizeof row, "%-4s  %-28s %-10s %9.1f  %s\n", r.passed ? "ok" : "FAIL",
+                  r.scenario.name.c_str(), counts.c_str(), r.wall_s, why.c_str());
+    out << row;
+    passed += r.passed ? 1 : 0;
+  }
+  out << passed << " of " << report.runs.size() << " scenarios passed\n";
+  return out.str();
+}
+
+}  // namespace lb

@@ -1,0 +1,186 @@
+// KITTI text files, NumPy .npy bytes and the Apollo BEV targets of the dataset (docs/dataset.md).
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <lb/detectors/fcnn_features.hpp>
+#include <lb/scenarios/dataset.hpp>
+#include <stdexcept>
+
+namespace lb {
+namespace {
+
+// KITTI-like intrinsics (KITTI's P2 focal length and principal point); no image exists, the
+// matrix only makes the calib files complete and the 3D -> 2D projection well defined.
+constexpr double kFocalPx = 721.5377, kCxPx = 609.5593, kCyPx = 172.854;
+
+void append_matrix(std::string& out, const char* key, const Eigen::MatrixXd& m) {
+  out += key;
+  out += ':';
+  char buf[32];
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) {
+      std::snprintf(buf, sizeof buf, " %.12e", m(r, c));
+      out += buf;
+    }
+  out += '\n';
+}
+
+double wrap_pi(double a) {
+  while (a > M_PI) a -= 2.0 * M_PI;
+  while (a <= -M_PI) a += 2.0 * M_PI;
+  return a;
+}
+
+std::string npy_header(const char* descr, const std::vector<int>& shape, std::size_t n) {
+  std::size_t count = 1;
+  std::string dims;
+  for (int d : shape) {
+    if (d < 0) throw std::invalid_argument("npy: negative dimension");
+    count *= static_cast<std::size_t>(d);
+    dims += std::to_string(d) + ",";
+  }
+  if (shape.size() > 1) dims.pop_back();  // "(3,)" for 1-D, "(2, 3)" style otherwise
+  if (count != n) throw std::invalid_argument("npy: shape does not match the data size");
+  std::string dict =
+      std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" + dims + "), }";
+  // NumPy format 1.0: magic, version, little-endian u16 header length; the header is padded with
+  // spaces and ends in '\n' so that the data starts on a 64-byte boundary.
+  const std::size_t prefix = 10;
+  std::size_t total = prefix + dict.size() + 1;
+  const std::size_t padded = (total + 63) / 64 * 64;
+  dict.append(padded - total, ' ');
+  dict += '\n';
+  const std::size_t hlen = dict.size();
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += static_cast<char>(hlen & 0xff);
+  out += static_cast<char>((hlen >> 8) & 0xff);
+  return out + dict;
+}
+
+template <class T>
+std::string npy_of(const char* descr, const std::vector<T>& data, const std::vector<int>& shape) {
+  std::string out = npy_header(descr, shape, data.size());
+  const std::size_t off = out.size();
+  out.resize(off + data.size() * sizeof(T));
+  if (!data.empty()) std::memcpy(&out[off], data.data(), data.size() * sizeof(T));
+  return out;
+}
+
+}  // namespace
+
+std::string kitti_type_of(const std::string& kind) {
+  if (kind == "van") return "Van";
+  if (kind == "car" || kind == "quadricycle") return "Car";
+  if (kind == "truck") return "Truck";
+  if (kind == "motorbike") return "Cyclist";
+  if (kind == "pedestrian") return "Pedestrian";
+  throw std::invalid_argument("unknown actor kind '" + kind + "'");
+}
+
+ObjectClass object_class_of(const std::string& kind) {
+  if (kind == "van" || kind == "truck") return ObjectClass::kBigMotor;
+  if (kind == "car" || kind == "quadricycle") return ObjectClass::kSmallMotor;
+  if (kind == "motorbike") return ObjectClass::kNonMotor;
+  if (kind == "pedestrian") return ObjectClass::kPedestrian;
+  throw std::invalid_argument("unknown actor kind '" + kind + "'");
+}
+
+Pose T_cam_velo_dataset() {
+  Pose T = Pose::Identity();
+  T.linear() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  return T;
+}
+
+std::string kitti_calib_text(const SensorMount& mount) {
+  Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
+  P(0, 0) = kFocalPx;
+  P(0, 2) = kCxPx;
+  P(1, 1) = kFocalPx;
+  P(1, 2) = kCyPx;
+  P(2, 2) = 1.0;
+  std::string out;
+  for (const char* key : {"P0", "P1", "P2", "P3"}) append_matrix(out, key, P);
+  append_matrix(out, "R0_rect", Eigen::Matrix3d::Identity());
+  append_matrix(out, "Tr_velo_to_cam", T_cam_velo_dataset().matrix().topRows<3>());
+  // IMU = the vehicle frame (footprint centre on the ground), so Tr_imu_to_velo = T_sensor_vehicle.
+  append_matrix(out, "Tr_imu_to_velo", mount.T_vehicle_sensor.inverse().matrix().topRows<3>());
+  return out;
+}
+
+std::string kitti_label_text(const FrameGroundTruth& gt, const std::vector<SceneActor>& actors) {
+  std::string out;
+  const Pose T_cv = T_cam_velo_dataset();
+  for (const ActorGroundTruth& a : gt.actors) {
+    if (a.n_points == 0) continue;
+    std::string kind;
+    for (const SceneActor& s : actors)
+      if (s.state.actor_id == a.actor_id) kind = s.kind;
+    const Box3& b = a.box_sensor;
+    // KITTI's location is the bottom-face centre in the camera frame; rotation_y about the
+    // camera's y (down) axis: ry = -yaw - pi/2; alpha = ry - atan2(x_cam, z_cam).
+    const Eigen::Vector3d bottom = T_cv * (b.centre - Eigen::Vector3d(0, 0, b.height_m / 2));
+    const double ry = wrap_pi(-b.yaw_rad - M_PI / 2);
+    const double alpha = wrap_pi(ry - std::atan2(bottom.x(), bottom.z()));
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%s 0.00 3 %.4f 0.00 0.00 0.00 0.00 %.4f %.4f %.4f %.4f %.4f %.4f %.4f\n",
+                  kitti_type_of(kind).c_str(), alpha, b.height_m, b.width_m, b.length_m, bottom.x(),
+                  bottom.y(), bottom.z(), ry);
+    out += line;
+  }
+  return out;
+}
+
+std::string npy_bytes(const std::vector<float>& data, const std::vector<int>& shape) {
+  return npy_of("<f4", data, shape);
+}
+std::string npy_bytes(const std::vector<std::int32_t>& data, const std::vector<int>& shape) {
+  return npy_of("<i4", data, shape);
+}
+
+std::vector<float> bev_targets(const FrameGroundTruth& gt, const std::vector<LidarPoint>& points,
+                               const FcnnGridConfig& grid) {
+  const int W = grid.cells;
+  const std::size_t plane = static_cast<std::size_t>(W) * W;
+  std::vector<float> t(kTargetChannels * plane, 0.0f);
+  for (std::size_t i = 0; i < plane; ++i) t[4 * plane + i] = -1.0f;
+  auto set_cell = [&](int row, int col, const ActorGroundTruth& a) {
+    const std::size_t i = static_cast<std::size_t>(row) * W + col;
+    const Box3& b = a.box_sensor;
+    const Eigen::Vector2d c = fcnn_cell_centre(row, col, grid);
+    t[0 * plane + i] = 1.0f;
+    t[1 * plane + i] = static_cast<float>(-(b.centre.x() - c.x()));
+    t[2 * plane + i] = static_cast<float>(-(b.centre.y() - c.y()));
+    t[3 * plane + i] = 1.0f;
+    t[4 * plane + i] = static_cast<float>(static_cast<int>(a.cls));
+    t[5 * plane + i] = static_cast<float>(std::cos(2.0 * b.yaw_rad));
+    t[6 * plane + i] = static_cast<float>(std::sin(2.0 * b.yaw_rad));
+    t[7 * plane + i] = static_cast<float>(b.centre.z() + b.height_m / 2);
+  };
+  for (const ActorGroundTruth& a : gt.actors) {
+    const Box3& b = a.box_sensor;
+    // Cells whose centre lies inside the footprint (the box's bounding square bounds the scan).
+    const double reach = 0.5 * std::hypot(b.length_m, b.width_m);
+    const double k = grid.cells_per_m(), R = grid.range_m;
+    const int r0 = static_cast<int>(std::floor((R - b.centre.x() - reach) * k));
+    const int r1 = static_cast<int>(std::floor((R - b.centre.x() + reach) * k));
+    const int c0 = static_cast<int>(std::floor((R - b.centre.y() - reach) * k));
+    const int c1 = static_cast<int>(std::floor((R - b.centre.y() + reach) * k));
+    const double cy = std::cos(b.yaw_rad), sy = std::sin(b.yaw_rad);
+    for (int r = std::max(0, r0); r <= std::min(W - 1, r1); ++r)
+      for (int c = std::max(0, c0); c <= std::min(W - 1, c1); ++c) {
+        const Eigen::Vector2d d = fcnn_cell_centre(r, c, grid) - b.centre.head<2>();
+        const double u = cy * d.x() + sy * d.y(), v = -sy * d.x() + cy * d.y();
+        if (std::abs(u) <= b.length_m / 2 && std::abs(v) <= b.width_m / 2) set_cell(r, c, a);
+      }
+    // Cells of the actor's own returns (a footprint may miss a thin object's cells).
+    for (const LidarPoint& p : points) {
+      if (p.actor_id != a.actor_id) continue;
+      const auto cell = fcnn_cell_of(p.x, p.y, grid);
+      if (cell) set_cell(cell->row, cell->col, a);
+    }
+  }
+  return t;
+}
+
+}  // namespace lb

@@ -1,0 +1,97 @@
+// tools/train_fcnn.py against the C++ runtime: a few PyTorch training steps on a tiny generated
+// dataset, ONNX export, FcnnNet::load, and the same input through both within 1e-4.
+// Skips (with a message) when python3 with torch and numpy is not installed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <lb/detectors/fcnn_model.hpp>
+#include <lb/scenarios/dataset.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string python() {
+  const char* p = std::getenv("LB_PYTHON");
+  return p ? p : "/usr/bin/python3";
+}
+
+// Reads a float32 C-order .npy (NumPy 1.0 header) with its shape.
+struct Npy {
+  std::vector<int> shape;
+  std::vector<float> data;
+};
+Npy read_npy(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string b = ss.str();
+  EXPECT_GE(b.size(), 10u);
+  if (b.size() < 10) return {};
+  const std::size_t hlen = static_cast<unsigned char>(b[8]) |
+                           (static_cast<std::size_t>(static_cast<unsigned char>(b[9])) << 8);
+  const std::string header = b.substr(10, hlen);
+  EXPECT_NE(header.find("'<f4'"), std::string::npos) << header;
+  EXPECT_NE(header.find("'fortran_order': False"), std::string::npos) << header;
+  Npy n;
+  std::size_t pos = header.find('(') + 1;
+  const std::size_t end = header.find(')');
+  while (pos < end) {
+    const std::size_t comma = std::min(header.find(',', pos), end);
+    const std::string tok = header.substr(pos, comma - pos);
+    if (tok.find_first_of("0123456789") != std::string::npos) n.shape.push_back(std::stoi(tok));
+    pos = comma + 1;
+  }
+  std::size_t count = 1;
+  for (int d : n.shape) count *= static_cast<std::size_t>(d);
+  EXPECT_EQ(b.size(), 10 + hlen + count * 4);
+  n.data.resize(count);
+  if (b.size() >= 10 + hlen + count * 4)
+    std::memcpy(n.data.data(), b.data() + 10 + hlen, count * 4);
+  return n;
+}
+
+}  // namespace
+
+TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
+  if (std::system((python() + " -c 'import torch, numpy' >/dev/null 2>&1").c_str()) != 0)
+    GTEST_SKIP() << python() << " with torch and numpy is not installed "
+                 << "(apt-get install python3-torch python3-numpy; LB_PYTHON overrides)";
+  const fs::path dir = fs::temp_directory_path() / "lb_fcnn_equivalence_test";
+  fs::remove_all(dir);
+  lb::DatasetConfig c = lb::load_dataset_config(std::string(LB_SOURCE_DIR) + "/datasets/tiny.yaml");
+  c.splits[0].scenes = 2;
+  lb::generate_dataset(c, dir / "data");
+  const fs::path onnx = dir / "model.onnx", out = dir / "out.npy";
+  const fs::path input = dir / "data" / "features" / "000002.npy";  // the val frame
+  const std::string cmd = python() + " " + LB_SOURCE_DIR + "/tools/train_fcnn.py --data " +
+                          (dir / "data").string() + " --variant compact --steps 3 --batch 1" +
+                          " --crop 64 --threads 2 --seed 3 --onnx " + onnx.string() +
+                          " --eval-input " + input.string() + " --eval-output " + out.string() +
+                          " > " + (dir / "log.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << (dir / "log.txt");
+  const Npy in = read_npy(input), want = read_npy(out);
+  ASSERT_EQ(in.shape, (std::vector<int>{6, 128, 128}));
+  ASSERT_EQ(want.shape, (std::vector<int>{12, 128, 128}));
+  lb::FcnnFeatures f;
+  f.channels = in.shape[0];
+  f.rows = in.shape[1];
+  f.cols = in.shape[2];
+  f.data = in.data;
+  lb::FcnnNet net = lb::FcnnNet::load(onnx.string(), "", lb::FcnnBackend::kOpenCvCpu);
+  const lb::FcnnRawOutput got = net.forward(f);
+  ASSERT_EQ(got.data.size(), want.data.size());
+  double max_diff = 0.0, max_abs = 0.0;
+  for (std::size_t i = 0; i < got.data.size(); ++i) {
+    max_diff = std::max(max_diff, static_cast<double>(std::abs(got.data[i] - want.data[i])));
+    max_abs = std::max(max_abs, static_cast<double>(std::abs(want.data[i])));
+  }
+  EXPECT_LT(max_diff, 1e-4) << "largest output " << max_abs;
+  EXPECT_GT(max_abs, 1e-3);  // not a trivially zero network
+  fs::remove_all(dir);
+}

@@ -1,4 +1,6 @@
 // `lidarbench run [SCENARIO] [--out DIR]`: the default scenario (the paper's run) end to end.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/assertions.hpp>
@@ -10,6 +12,9 @@
 
 namespace lb::app {
 namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
 
 struct RunArgs {
   std::string scenario;
@@ -23,11 +28,18 @@ void run_command(const RunArgs& a) {
   RunOptions opt;
   opt.out_dir = a.out;
   opt.progress = !a.quiet;
+  // SIGINT / SIGTERM stop the run cleanly between ticks.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  opt.should_stop = [] { return g_stop.load(); };
   const RunSummary s = run_scenario(cfg, opt);
   std::printf("%s: %.1f s simulated in %.1f s wall, %d ticks, %d LiDAR frames, %d order swaps, "
               "%zu collisions -> %s\n",
               cfg.name.c_str(), s.sim_time_s, s.wall_s, s.ticks, s.lidar_frames, s.order_swaps,
               s.collisions, s.out_dir.string().c_str());
+  if (s.interrupted)
+    throw RuntimeError(cfg.name + ": interrupted at t = " + std::to_string(s.sim_time_s) +
+                       " s; the run folder is marked incomplete");
   // Scenario CI: the pass/fail table, junit.xml, and exit 1 when any check fails.
   if (!cfg.assertions.empty() && check_run_assertions(s.out_dir, cfg.assertions, cfg.name) != 0)
     throw RuntimeError(cfg.name + ": assertions failed");

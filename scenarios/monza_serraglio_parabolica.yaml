@@ -4,7 +4,7 @@
 name: monza_serraglio_parabolica
 track: monza
 start: {section: Serraglio}
-duration_s: 170
+duration_s: 195
 step_s: 0.05
 seed: 2024
 ego: ego

@@ -146,3 +146,40 @@ TEST(Cli, NotAPcapExitsTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+// SIGINT stops a run cleanly: what was complete is kept (well-formed CSVs, no temporaries) and
+// run.json stays "incomplete", marked interrupted.
+TEST(Cli, InterruptedRunKeepsCompleteFilesAndIsMarkedIncomplete) {
+  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
+  const fs::path out = kDir / "interrupted";
+  fs::remove_all(out);
+  const std::string scenario = std::string(LB_SOURCE_DIR) + "/scenarios/monza_serraglio_parabolica.yaml";
+  const fs::path err = kDir / ("interrupt_" + std::to_string(::getpid()) + ".txt");
+  const std::string cmd = "(" + kBin + " run " + scenario + " --out " + out.string() +
+                          " --quiet >/dev/null 2>" + err.string() +
+                          " & pid=$!; sleep 4; kill -INT $pid; wait $pid; exit $?)";
+  const int status = std::system(cmd.c_str());
+  std::ifstream err_in(err);
+  const Result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                 std::string((std::istreambuf_iterator<char>(err_in)), {})};
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  std::ifstream info(out / "run.json");
+  const std::string json((std::istreambuf_iterator<char>(info)), {});
+  EXPECT_NE(json.find("\"status\": \"incomplete\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"interrupted\": true"), std::string::npos) << json;
+  std::ifstream traj(out / "trajectories.csv");
+  std::string line, last;
+  std::getline(traj, line);
+  EXPECT_EQ(line, "t_s,vehicle,x_m,y_m,z_m,yaw_rad,speed_mps,lane,s_m");
+  int rows = 0;
+  while (std::getline(traj, line)) last = line, ++rows;
+  EXPECT_GT(rows, 2);
+  EXPECT_EQ(std::count(last.begin(), last.end(), ','), 8) << last;  // no half-written row
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+}  // namespace

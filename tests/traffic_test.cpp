@@ -125,10 +125,10 @@ TEST(Traffic, PaperScenarioHasExactlyTwoSwapsAndAllPhases) {
   const std::string phases = slurp(s.out_dir / "phases.csv");
   for (const char* p : {",following", ",leading", ",overtaking", ",side_by_side"})
     EXPECT_NE(phases.find(p), std::string::npos) << p;
-  // The run covers Serraglio, Ascari and reaches Parabolica.
+  // The run covers Serraglio, Ascari and Parabolica to its exit.
   const auto traj = read_trajectories(s.out_dir / "trajectories.csv");
   EXPECT_NEAR(traj.at("ego").front().s_m, 2907, 5);
-  EXPECT_GT(traj.at("ego").back().s_m, 5120);
+  EXPECT_GT(traj.at("ego").back().s_m, 5500);  // the Parabolica exit (s = 5545)
 }
 
 TEST(Traffic, SameSeedGivesByteIdenticalTrajectories) {

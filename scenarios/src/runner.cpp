@@ -46,6 +46,7 @@ class Run {
  public:
   Run(const ScenarioConfig& cfg, const RunOptions& opt)
       : cfg_(cfg),
+        should_stop_(opt.should_stop),
         track_(load_track(cfg.track)),
         folder_(opt.out_dir, {{"scenario", cfg.name}, {"seed", cfg.seed}, {"version", "0.1.0"}}),
         trajectories_(folder_.path("trajectories.csv"),
@@ -74,7 +75,12 @@ class Run {
     record();  // the state after insertion
     history_.push(traffic_->time_s(), traffic_->states());
     if (gnss_) gnss_->update(traffic_->time_s(), traffic_->states());
+    bool interrupted = false;
     while (traffic_->time_s() + 1e-9 < cfg_.duration_s) {
+      if (should_stop_ && should_stop_()) {
+        interrupted = true;
+        break;
+      }
       tick();
       progress_.update(traffic_->time_s());
     }
@@ -92,6 +98,7 @@ class Run {
     s.order_swaps = count_order_swaps(gaps_m_);
     s.collisions = traffic_->collisions().size();
     s.lidar_frames = frames_;
+    s.interrupted = interrupted;
     s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     folder_.update_info({{"sim_time_s", s.sim_time_s},
                          {"ticks", s.ticks},
@@ -99,8 +106,9 @@ class Run {
                          {"collisions", s.collisions},
                          {"lidar_frames", s.lidar_frames},
                          {"failed_detector_frames", detection_ ? detection_->failed_frames() : 0},
-                         {"wall_s", s.wall_s}});
-    folder_.mark_complete();
+                         {"wall_s", s.wall_s},
+                         {"interrupted", interrupted}});
+    if (!interrupted) folder_.mark_complete();
     return s;
   }
 
@@ -156,6 +164,7 @@ class Run {
   }
 
   const ScenarioConfig& cfg_;
+  std::function<bool()> should_stop_;
   Track track_;
   RunFolder folder_;
   CsvFile trajectories_;

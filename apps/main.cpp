@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <lb/core/error.hpp>
 
+#include "cmd_bench.hpp"
 #include "cmd_ci.hpp"
 #include "cmd_detect.hpp"
 #include "cmd_report.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   lb::app::add_report_commands(root);
   lb::app::add_detect_command(root);
   lb::app::add_ci_command(root);
+  lb::app::add_bench_command(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {
     root.parse(argc, argv);

@@ -24,7 +24,8 @@ struct RunArgs {
 
 void run_command(const RunArgs& a) {
   // The whole scenario is validated before anything is written.
-  const ScenarioConfig cfg = load_scenario_file(a.scenario.empty() ? default_scenario_path() : a.scenario);
+  const ScenarioConfig cfg =
+      load_scenario_file(a.scenario.empty() ? default_scenario_path() : a.scenario);
   RunOptions opt;
   opt.out_dir = a.out;
   opt.progress = !a.quiet;
@@ -33,10 +34,11 @@ void run_command(const RunArgs& a) {
   std::signal(SIGTERM, on_signal);
   opt.should_stop = [] { return g_stop.load(); };
   const RunSummary s = run_scenario(cfg, opt);
-  std::printf("%s: %.1f s simulated in %.1f s wall, %d ticks, %d LiDAR frames, %d order swaps, "
-              "%zu collisions -> %s\n",
-              cfg.name.c_str(), s.sim_time_s, s.wall_s, s.ticks, s.lidar_frames, s.order_swaps,
-              s.collisions, s.out_dir.string().c_str());
+  std::printf(
+      "%s: %.1f s simulated in %.1f s wall, %d ticks, %d LiDAR frames, %d order swaps, "
+      "%zu collisions -> %s\n",
+      cfg.name.c_str(), s.sim_time_s, s.wall_s, s.ticks, s.lidar_frames, s.order_swaps,
+      s.collisions, s.out_dir.string().c_str());
   if (s.interrupted)
     throw RuntimeError(cfg.name + ": interrupted at t = " + std::to_string(s.sim_time_s) +
                        " s; the run folder is marked incomplete");
@@ -49,8 +51,10 @@ void run_command(const RunArgs& a) {
 
 void add_run_command(CLI::App& root) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* cmd = root.add_subcommand("run", "Run a scenario end to end (default: the paper's run)");
-  cmd->add_option("scenario", args->scenario, "Scenario file (default: scenarios/monza_serraglio_parabolica.yaml)");
+  CLI::App* cmd =
+      root.add_subcommand("run", "Run a scenario end to end (default: the paper's run)");
+  cmd->add_option("scenario", args->scenario,
+                  "Scenario file (default: scenarios/monza_serraglio_parabolica.yaml)");
   cmd->add_option("--out", args->out, "Run folder (default: out/<scenario name>/)");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->callback([args] { run_command(*args); });

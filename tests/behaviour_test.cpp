@@ -7,9 +7,7 @@ namespace {
 
 constexpr double kLap = 1000.0;
 
-lb::Kinematics at(double s, int lane, double v, double len = 4.0) {
-  return {s, 0.0, v, lane, len};
-}
+lb::Kinematics at(double s, int lane, double v, double len = 4.0) { return {s, 0.0, v, lane, len}; }
 
 TEST(Gaps, BumperAndCentreAcrossTheLapEnd) {
   const lb::Kinematics a = at(995, 0, 10), b = at(5, 0, 10);

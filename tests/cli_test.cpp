@@ -89,7 +89,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"unknown_section", "Serraglio", "Nowhere", "field 'start.section'"},
         BadScenario{"unknown_track", "track: monza", "track: imola", ":2: field 'track'"},
         BadScenario{"bad_type", "type: quadricycle", "type: tank", "field 'vehicles[0].type'"},
-        BadScenario{"bad_lane", "{offset_m: 20}", "{offset_m: 20, lane: 9}", "vehicles[1].start.lane"},
+        BadScenario{"bad_lane", "{offset_m: 20}", "{offset_m: 20, lane: 9}",
+                    "vehicles[1].start.lane"},
         BadScenario{"no_vehicles", "vehicles:", "cars:", "field 'vehicles'"},
         BadScenario{"bad_step", "duration_s: 2", "duration_s: 2\nstep_s: 0", "field 'step_s'"},
         BadScenario{"bad_lidar", "duration_s: 2", "duration_s: 2\nsensors: {lidar: {model: vlp99}}",
@@ -130,8 +131,8 @@ TEST(Cli, BadTrackFileExitsTwo) {
 TEST(Cli, LidarFrameOutsideTheScenario) {
   if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const std::string s = write("short.yaml", kScenario);
-  const Result r = run_cli("lidar frame --scenario " + s + " --time 99 --out " +
-                           (kDir / "f.pcd").string());
+  const Result r =
+      run_cli("lidar frame --scenario " + s + " --time 99 --out " + (kDir / "f.pcd").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("field '--time'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(kDir / "f.pcd"));
@@ -155,7 +156,8 @@ TEST(Cli, InterruptedRunKeepsCompleteFilesAndIsMarkedIncomplete) {
   if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const fs::path out = kDir / "interrupted";
   fs::remove_all(out);
-  const std::string scenario = std::string(LB_SOURCE_DIR) + "/scenarios/monza_serraglio_parabolica.yaml";
+  const std::string scenario =
+      std::string(LB_SOURCE_DIR) + "/scenarios/monza_serraglio_parabolica.yaml";
   const fs::path err = kDir / ("interrupt_" + std::to_string(::getpid()) + ".txt");
   const std::string cmd = "(" + kBin + " run " + scenario + " --out " + out.string() +
                           " --quiet >/dev/null 2>" + err.string() +

@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <lb/detectors/fcnn_box.hpp>
 #include <lb/detectors/fcnn_cluster.hpp>
 #include <lb/detectors/fcnn_detector.hpp>
+#include <limits>
 
 namespace {
 

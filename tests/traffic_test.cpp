@@ -54,7 +54,9 @@ lb::RunSummary run(const std::string& scenario, const fs::path& out) {
   return lb::run_scenario(lb::load_scenario_file(kScenarios + scenario), opt);
 }
 
-fs::path tmp(const std::string& name) { return fs::temp_directory_path() / "lb_traffic_test" / name; }
+fs::path tmp(const std::string& name) {
+  return fs::temp_directory_path() / "lb_traffic_test" / name;
+}
 
 TEST(Traffic, FollowingHoldsTheTimeGapWithin20Percent) {
   const auto s = run("following.yaml", tmp("following"));

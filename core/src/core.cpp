@@ -8,11 +8,16 @@ namespace lb {
 
 const char* to_string(ObjectClass c) {
   switch (c) {
-    case ObjectClass::kSmallMotor: return "small_motor";
-    case ObjectClass::kBigMotor: return "big_motor";
-    case ObjectClass::kNonMotor: return "non_motor";
-    case ObjectClass::kPedestrian: return "pedestrian";
-    default: return "unknown";
+    case ObjectClass::kSmallMotor:
+      return "small_motor";
+    case ObjectClass::kBigMotor:
+      return "big_motor";
+    case ObjectClass::kNonMotor:
+      return "non_motor";
+    case ObjectClass::kPedestrian:
+      return "pedestrian";
+    default:
+      return "unknown";
   }
 }
 

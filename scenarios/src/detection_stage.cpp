@@ -1,5 +1,6 @@
 #include "detection_stage.hpp"
 
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <chrono>
 #include <lb/core/atomic_file.hpp>
@@ -7,7 +8,6 @@
 #include <lb/detectors/plugin.hpp>
 #include <lb/eval/report.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 namespace lb {
 namespace {
@@ -59,7 +59,8 @@ eval::DetectorFrame DetectionStage::run_detector(Entry& e, const LidarFrame& fra
     out.failed = true;
     ++failed_frames_;
   }
-  out.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   for (const Obstacle& o : out.obstacles)
     e.jsonl->stream() << obstacle_json(frame.index, frame.t_end_s, o).dump() << '\n';
   return out;
@@ -88,7 +89,8 @@ void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorSta
 void DetectionStage::maybe_snapshot(const LidarFrame& frame, const eval::EvalFrame& ef) {
   // The first frame of each phase with the target in view, up to a few, for the report.
   if (snapshots_.size() >= kMaxSnapshots ||
-      std::find(snapshot_phases_.begin(), snapshot_phases_.end(), ef.phase) != snapshot_phases_.end())
+      std::find(snapshot_phases_.begin(), snapshot_phases_.end(), ef.phase) !=
+          snapshot_phases_.end())
     return;
   const auto target = std::find_if(ef.gt.begin(), ef.gt.end(), [](const eval::GtObject& g) {
     return g.is_target && g.n_points > 20;
@@ -110,9 +112,8 @@ void DetectionStage::finish(const std::string& config_text) {
   for (Entry& e : detectors_) e.jsonl->commit();
   eval::ReportOptions opt;
   opt.title = "lidarbench: " + cfg_.name;
-  const eval::ReportResult r =
-      eval::write_run_report(dir_, evaluator_.metrics(), evaluator_.rows(),
-                             {config_text, snapshots_}, opt);
+  const eval::ReportResult r = eval::write_run_report(dir_, evaluator_.metrics(), evaluator_.rows(),
+                                                      {config_text, snapshots_}, opt);
   if (!r.plots_ok) spdlog::warn("report without plots: {}", r.plot_error);
 }
 

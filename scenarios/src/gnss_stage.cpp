@@ -22,8 +22,8 @@ void GnssStage::update(double t_s, const std::vector<ActorState>& states) {
     for (const GnssFix& fix : receivers_[i].update(t_s, states[i].T_world_vehicle)) {
       csv_.append(cfg_.vehicles[i].name, fix);
       nmea_[i]->append(fix, receivers_[i].config());
-      epochs_[i].push_back({fix.epoch_s, {fix.easting_m, fix.northing_m}, fix.height_m,
-                            fix.heading_rad});
+      epochs_[i].push_back(
+          {fix.epoch_s, {fix.easting_m, fix.northing_m}, fix.height_m, fix.heading_rad});
     }
     // Frames only look back a sweep or two: keep the epoch lists short on long runs.
     if (epochs_[i].size() > 400) epochs_[i].erase(epochs_[i].begin(), epochs_[i].begin() + 200);

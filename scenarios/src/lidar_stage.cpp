@@ -10,9 +10,7 @@ namespace lb {
 
 LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
                        const std::filesystem::path& run_dir)
-    : cfg_(cfg),
-      device_(std::make_shared<EmbreeDevice>()),
-      scanner_(cfg.lidar) {
+    : cfg_(cfg), device_(std::make_shared<EmbreeDevice>()), scanner_(cfg.lidar) {
   // 1. The static world, committed once.
   WorldConfig world;
   world.seed = cfg.seed;
@@ -75,8 +73,11 @@ void LidarStage::write(const LidarFrame& frame) {
       std::snprintf(name, sizeof name, "%06llu.bin", static_cast<unsigned long long>(frame.index));
       write_kitti_bin(frame, frames_dir_ / name);
       break;
-    case FrameFormat::kPcap: pcap_->write_frame(frame); break;
-    case FrameFormat::kNone: break;
+    case FrameFormat::kPcap:
+      pcap_->write_frame(frame);
+      break;
+    case FrameFormat::kNone:
+      break;
   }
 }
 

@@ -5,10 +5,14 @@ namespace lb {
 
 const char* to_string(Phase p) {
   switch (p) {
-    case Phase::kFollowing: return "following";
-    case Phase::kLeading: return "leading";
-    case Phase::kOvertaking: return "overtaking";
-    case Phase::kSideBySide: return "side_by_side";
+    case Phase::kFollowing:
+      return "following";
+    case Phase::kLeading:
+      return "leading";
+    case Phase::kOvertaking:
+      return "overtaking";
+    case Phase::kSideBySide:
+      return "side_by_side";
   }
   return "?";
 }

@@ -27,7 +27,8 @@ class PoseHistory {
       const double alpha = b.t_s > a.t_s ? (t_s - a.t_s) / (b.t_s - a.t_s) : 1.0;
       std::vector<ActorState> out = b.states;
       for (size_t k = 0; k < out.size() && k < a.states.size(); ++k)
-        out[k].T_world_vehicle = interpolate(a.states[k].T_world_vehicle, b.states[k].T_world_vehicle, alpha);
+        out[k].T_world_vehicle =
+            interpolate(a.states[k].T_world_vehicle, b.states[k].T_world_vehicle, alpha);
       return out;
     }
     return entries_.back().states;

@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <fstream>
-#include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
@@ -54,7 +54,8 @@ class Run {
         phases_(folder_.path("phases.csv"), "t_s,phase"),
         progress_(cfg.name, cfg.duration_s, "sim s", opt.progress) {
     const SumoNet net = build_sumo_net(track_, (opt.out_dir / "sumo").string());
-    traffic_ = std::make_unique<Traffic>(track_, NetworkRef{net.net_file, net.edge_ids, net.edge_start_s_m},
+    traffic_ = std::make_unique<Traffic>(track_,
+                                         NetworkRef{net.net_file, net.edge_ids, net.edge_start_s_m},
                                          cfg.traffic, cfg.vehicles);
     for (size_t i = 0; i < cfg.vehicles.size(); ++i) {
       if (cfg.vehicles[i].name == cfg.ego) ego_ = i;

@@ -1,11 +1,11 @@
+#include <filesystem>
+#include <lb/detectors/detector.hpp>
+#include <lb/detectors/plugin.hpp>
 #include <lb/scenarios/gnss_yaml.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
-#include <filesystem>
-#include <lb/detectors/detector.hpp>
-#include <lb/detectors/plugin.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -58,10 +58,11 @@ BehaviourStep read_step(const Fields& f, int lane_count) {
   if (b.speed_mps < 0) f.fail("speed_mps", "must not be negative");
   if (b.time_gap_s < 0) f.fail("time_gap_s", "must not be negative");
   if (b.distance_gap_m < 0) f.fail("distance_gap_m", "must not be negative");
-  if (b.lane >= lane_count) f.fail("lane", "the track has " + std::to_string(lane_count) + " lanes");
-  const bool needs_target = b.kind == BehaviourKind::kFollow || b.kind == BehaviourKind::kOvertake ||
-                            b.kind == BehaviourKind::kSideBySide ||
-                            b.kind == BehaviourKind::kLetOvertake;
+  if (b.lane >= lane_count)
+    f.fail("lane", "the track has " + std::to_string(lane_count) + " lanes");
+  const bool needs_target =
+      b.kind == BehaviourKind::kFollow || b.kind == BehaviourKind::kOvertake ||
+      b.kind == BehaviourKind::kSideBySide || b.kind == BehaviourKind::kLetOvertake;
   if (needs_target && b.target.empty()) f.fail("target", "missing (behaviour '" + kind + "')");
   return b;
 }
@@ -83,10 +84,13 @@ VehicleSpec read_vehicle(const Fields& f, ScenarioConfig& cfg, const Track& trac
   } catch (const std::invalid_argument& e) {
     f.fail("type", e.what());
   }
-  f.opt("length_m", v.type.length_m).opt("width_m", v.type.width_m).opt("height_m", v.type.height_m);
+  f.opt("length_m", v.type.length_m)
+      .opt("width_m", v.type.width_m)
+      .opt("height_m", v.type.height_m);
   f.opt("max_speed_mps", v.type.max_speed_mps).opt("accel_mps2", v.type.accel_mps2);
   f.opt("decel_mps2", v.type.decel_mps2);
-  for (const char* k : {"length_m", "width_m", "height_m", "max_speed_mps", "accel_mps2", "decel_mps2"}) {
+  for (const char* k :
+       {"length_m", "width_m", "height_m", "max_speed_mps", "accel_mps2", "decel_mps2"}) {
     double x = 0;
     f.opt(k, x);
     if (f.has(k) && !(x > 0)) f.fail(k, "must be positive");
@@ -104,9 +108,9 @@ VehicleSpec read_vehicle(const Fields& f, ScenarioConfig& cfg, const Track& trac
   const YAML::Node steps = f.node("behaviours");
   if (steps && !steps.IsSequence()) f.fail("behaviours", "expected a list");
   for (size_t i = 0; steps && i < steps.size(); ++i)
-    v.timeline.push_back(read_step(
-        Fields(steps[i], f.file(), f.field("behaviours") + "[" + std::to_string(i) + "]"),
-        track.description().lane_count));
+    v.timeline.push_back(
+        read_step(Fields(steps[i], f.file(), f.field("behaviours") + "[" + std::to_string(i) + "]"),
+                  track.description().lane_count));
   cfg.gnss.push_back(read_vehicle_gnss(f, v, v.name == cfg.ego));
   f.finish();
   return v;
@@ -147,8 +151,7 @@ void check_detector(const Fields& f, const std::string& field, const DetectorSpe
     }
     return;
   }
-  if (!detector_registry().has(d.name))
-    f.fail(field, "unknown detector '" + d.name + "'");
+  if (!detector_registry().has(d.name)) f.fail(field, "unknown detector '" + d.name + "'");
   try {
     detector_registry().create(d.name, d.params);
   } catch (const std::invalid_argument& e) {
@@ -172,7 +175,8 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
       const YAML::Node params = df.node("params");
       if (params && !params.IsMap()) df.fail("params", "expected a mapping");
       for (auto it = params.begin(); params && it != params.end(); ++it) {
-        if (!it->second.IsScalar()) df.fail("params." + it->first.as<std::string>(), "expected a scalar");
+        if (!it->second.IsScalar())
+          df.fail("params." + it->first.as<std::string>(), "expected a scalar");
         d.params[it->first.as<std::string>()] = it->second.as<std::string>();
       }
       df.finish();
@@ -189,9 +193,10 @@ void read_outputs(const Fields& f, ScenarioConfig& cfg) {
   o.opt("frames", frames).opt("gt", cfg.outputs.gt).opt("gnss", cfg.outputs.gnss);
   o.opt("report", cfg.outputs.report);
   o.finish();
-  static const std::map<std::string, FrameFormat> formats = {
-      {"none", FrameFormat::kNone}, {"pcd", FrameFormat::kPcd}, {"bin", FrameFormat::kBin},
-      {"pcap", FrameFormat::kPcap}};
+  static const std::map<std::string, FrameFormat> formats = {{"none", FrameFormat::kNone},
+                                                             {"pcd", FrameFormat::kPcd},
+                                                             {"bin", FrameFormat::kBin},
+                                                             {"pcap", FrameFormat::kPcap}};
   const auto it = formats.find(frames);
   if (it == formats.end()) o.fail("frames", "must be none, pcd, bin or pcap");
   cfg.outputs.frames = it->second;
@@ -236,15 +241,16 @@ ScenarioConfig load_scenario_file(const std::string& path) {
   f.opt("ego", cfg.ego).opt("target", cfg.target);
   if (!(cfg.duration_s > 0)) f.fail("duration_s", "must be positive");
   if (!(cfg.traffic.step_s > 0 && cfg.traffic.step_s <= 1.0)) f.fail("step_s", "must be in (0, 1]");
-  if (!(cfg.traffic.lane_change_duration_s > 0)) f.fail("lane_change_duration_s", "must be positive");
+  if (!(cfg.traffic.lane_change_duration_s > 0))
+    f.fail("lane_change_duration_s", "must be positive");
   cfg.traffic.seed = cfg.seed;
   const Track track = load_scenario_track(f, cfg.track);
   read_start(f, cfg, track);
   const YAML::Node vs = f.node("vehicles");
   if (!vs || !vs.IsSequence() || vs.size() == 0) f.fail("vehicles", "expected a non-empty list");
   for (size_t i = 0; i < vs.size(); ++i)
-    cfg.vehicles.push_back(read_vehicle(Fields(vs[i], path, "vehicles[" + std::to_string(i) + "]"),
-                                        cfg, track));
+    cfg.vehicles.push_back(
+        read_vehicle(Fields(vs[i], path, "vehicles[" + std::to_string(i) + "]"), cfg, track));
   read_detectors(f, cfg);
   read_outputs(f, cfg);
   std::vector<std::string> names;

@@ -62,7 +62,8 @@ YAML::Node Fields::node(const std::string& key) const {
 void Fields::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.as<std::string>();
-    if (!used_.count(key)) throw ConfigError(file_, yaml_line(it->first), field(key), "unknown key");
+    if (!used_.count(key))
+      throw ConfigError(file_, yaml_line(it->first), field(key), "unknown key");
   }
 }
 

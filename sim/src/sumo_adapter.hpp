@@ -12,7 +12,7 @@ struct VehicleType;
 struct SumoVehicleState {
   double front_x_m = 0.0;  // SUMO reports the front bumper's middle
   double front_y_m = 0.0;
-  double yaw_rad = 0.0;    // from +x, counter-clockwise
+  double yaw_rad = 0.0;  // from +x, counter-clockwise
   double speed_mps = 0.0;
   int lane_index = 0;
   std::string road_id;  // internal (junction) lanes start with ':'
@@ -32,8 +32,8 @@ double lane_length_m(const std::string& edge_id);
 void set_edge_max_speed(const std::string& edge_id, double speed_mps);
 void add_vehicle_type(const std::string& type_id, const VehicleType& type);
 void add_route(const std::string& route_id, const std::vector<std::string>& edges);
-void add_vehicle(const std::string& veh_id, const std::string& route_id,
-                 const std::string& type_id, int lane, double pos_m, double speed_mps);
+void add_vehicle(const std::string& veh_id, const std::string& route_id, const std::string& type_id,
+                 int lane, double pos_m, double speed_mps);
 void set_route(const std::string& veh_id, const std::vector<std::string>& edges);
 void set_speed(const std::string& veh_id, double speed_mps);
 void change_lane(const std::string& veh_id, int lane, double duration_s);

@@ -67,14 +67,14 @@ struct StageTiming {
 
 // One detected obstacle, in the sensor frame of the frame it came from.
 struct Obstacle {
-  int id = -1;                                        // track id where tracked, else index
+  int id = -1;                                       // track id where tracked, else index
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // [m], sensor frame
   double length_m = 0.0;
   double width_m = 0.0;
   double height_m = 0.0;
   std::optional<double> yaw_rad;  // when the detector knows it
   ObjectClass cls = ObjectClass::kUnknown;
-  double confidence = 1.0;  // 0..1
+  double confidence = 1.0;                                 // 0..1
   Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();  // sensor frame, trackers only
   std::vector<std::uint32_t> point_indices;                // into LidarFrame::points
 };

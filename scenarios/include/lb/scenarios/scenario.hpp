@@ -28,13 +28,13 @@ struct DetectorSpec {
 };
 
 struct ScenarioConfig {
-  std::string name = "scenario";  // run name: out/<name>/ by default
-  std::string file;               // where it was loaded from ("" when built in code)
-  std::string track = "monza";    // track name (sim/tracks/NAME.yaml) or path
-  double start_s_m = 0.0;         // arc length where the ego's centre starts [m]
-  double duration_s = 30.0;       // simulated time [s]
-  std::uint64_t seed = 1;         // every random draw derives from it
-  TrafficConfig traffic;          // SUMO step, lane-change duration, speed profile
+  std::string name = "scenario";      // run name: out/<name>/ by default
+  std::string file;                   // where it was loaded from ("" when built in code)
+  std::string track = "monza";        // track name (sim/tracks/NAME.yaml) or path
+  double start_s_m = 0.0;             // arc length where the ego's centre starts [m]
+  double duration_s = 30.0;           // simulated time [s]
+  std::uint64_t seed = 1;             // every random draw derives from it
+  TrafficConfig traffic;              // SUMO step, lane-change duration, speed profile
   std::vector<VehicleSpec> vehicles;  // start_s_m absolute (start + the vehicle's offset)
   std::string ego = "ego";            // the vehicle carrying the sensors
   std::string target = "van";         // the vehicle the paper's metrics score

@@ -12,8 +12,8 @@ namespace lb {
 enum class Material : std::uint8_t {
   kUnknown = 0,
   kAsphalt,
-  kPaint,       // lane markings
-  kKerb,        // painted kerbs
+  kPaint,  // lane markings
+  kKerb,   // painted kerbs
   kGrass,
   kGravel,      // run-off areas
   kConcrete,    // walls, overpass
@@ -30,15 +30,15 @@ enum class Material : std::uint8_t {
 
 struct MaterialInfo {
   const char* name;
-  double reflectivity;    // diffuse albedo, 0..1
+  double reflectivity;   // diffuse albedo, 0..1
   bool retroreflective;  // reports 101..255 on a VLP-16
 };
 const MaterialInfo& material_info(Material m);
 
 struct TriangleMesh {
-  std::vector<Eigen::Vector3f> vertices;     // [m]
-  std::vector<Eigen::Vector3i> triangles;    // indices into vertices
-  std::vector<Material> materials;           // one per triangle
+  std::vector<Eigen::Vector3f> vertices;   // [m]
+  std::vector<Eigen::Vector3i> triangles;  // indices into vertices
+  std::vector<Material> materials;         // one per triangle
 
   void append(const TriangleMesh& other);
   void add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,

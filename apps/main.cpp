@@ -7,6 +7,7 @@
 
 #include "cmd_bench.hpp"
 #include "cmd_ci.hpp"
+#include "cmd_dataset.hpp"
 #include "cmd_detect.hpp"
 #include "cmd_report.hpp"
 #include "commands.hpp"
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   lb::app::add_detect_command(root);
   lb::app::add_ci_command(root);
   lb::app::add_bench_command(root);
+  lb::app::add_dataset_command(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {
     root.parse(argc, argv);

@@ -28,4 +28,8 @@ vehicles:
          speed_mps: 14}
 sensors:
   lidar: {model: vlp16, rotation_hz: 10, return_mode: strongest}
-detectors: [geometric, geometric_lshape]
+# fcnn: the project's first trained compact model (docs/models.md), at the grid it was trained on.
+detectors:
+  - geometric
+  - geometric_lshape
+  - {name: fcnn, params: {model: ../models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40}}

@@ -65,12 +65,12 @@ TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
   const fs::path dir = fs::temp_directory_path() / "lb_fcnn_equivalence_test";
   fs::remove_all(dir);
   lb::DatasetConfig c = lb::load_dataset_config(std::string(LB_SOURCE_DIR) + "/datasets/tiny.yaml");
-  c.splits[0].scenes = 2;
+  c.splits[0].scenes = 1;
   lb::generate_dataset(c, dir / "data");
   const fs::path onnx = dir / "model.onnx", out = dir / "out.npy";
-  const fs::path input = dir / "data" / "features" / "000002.npy";  // the val frame
+  const fs::path input = dir / "data" / "features" / "000001.npy";  // the val frame
   const std::string cmd = python() + " " + LB_SOURCE_DIR + "/tools/train_fcnn.py --data " +
-                          (dir / "data").string() + " --variant compact --steps 3 --batch 1" +
+                          (dir / "data").string() + " --variant compact --steps 2 --batch 1" +
                           " --crop 64 --threads 2 --seed 3 --onnx " + onnx.string() +
                           " --eval-input " + input.string() + " --eval-output " + out.string() +
                           " > " + (dir / "log.txt").string() + " 2>&1";

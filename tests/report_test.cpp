@@ -10,17 +10,14 @@
 #include <lb/eval/report_format.hpp>
 #include <sstream>
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 using lb::eval::EvalFrame;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using lb_test::slurp;
 
 bool have_gnuplot() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
 

@@ -14,6 +14,8 @@
 #include <map>
 #include <sstream>
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -41,10 +43,7 @@ std::map<std::string, std::vector<Row>> read_trajectories(const fs::path& file) 
   return out;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using lb_test::slurp;
 
 lb::RunSummary run(const std::string& scenario, const fs::path& out) {
   fs::remove_all(out);

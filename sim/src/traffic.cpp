@@ -66,6 +66,7 @@ void Traffic::insert(const VehicleSpec& v, size_t index) {
   controllers_.emplace_back(v.name, v.timeline, track_.length_m(), track_.description().lane_count);
   commanded_lane_.push_back(v.start_lane);
   last_road_.push_back("(not inserted)");
+  lateral_m_.push_back(0.0);
   ActorState st;
   st.actor_id = static_cast<std::uint32_t>(index + 1);
   st.name = v.name;
@@ -103,6 +104,7 @@ void Traffic::read_states() {
     a.speed_mps = s.speed_mps;
     const TrackProjection p = track_.project(centre);
     a.s_m = p.s_m;
+    lateral_m_[i] = p.lateral_m;
     const double from_right = p.lateral_m + 0.5 * lanes * lane_w;
     a.lane = std::clamp(static_cast<int>(std::floor(from_right / lane_w)), 0, lanes - 1);
   }
@@ -111,9 +113,9 @@ void Traffic::read_states() {
 void Traffic::step() {
   // 1. Everyone's kinematics, as the behaviours see them.
   std::map<std::string, Kinematics> kin;
-  for (const auto& a : states_) {
-    const TrackProjection p = track_.project(a.T_world_vehicle.translation().head<2>());
-    kin[a.name] = {a.s_m, p.lateral_m, a.speed_mps, a.lane, a.length_m};
+  for (size_t i = 0; i < states_.size(); ++i) {
+    const ActorState& a = states_[i];
+    kin[a.name] = {a.s_m, lateral_m_[i], a.speed_mps, a.lane, a.length_m};
   }
   // 2. Behaviour commands, capped by the curvature profile ahead and the type's top speed.
   for (size_t i = 0; i < vehicles_.size(); ++i) {

@@ -72,6 +72,7 @@ class Traffic {
   std::vector<ActorState> states_;
   std::vector<int> commanded_lane_;
   std::vector<std::string> last_road_;  // for error messages
+  std::vector<double> lateral_m_;       // left of the centreline, from the last projection
   std::vector<std::pair<std::string, std::string>> collisions_;
   double time_s_ = 0.0;
 };

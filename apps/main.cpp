@@ -9,7 +9,9 @@
 #include "cmd_ci.hpp"
 #include "cmd_dataset.hpp"
 #include "cmd_detect.hpp"
+#include "cmd_eval.hpp"
 #include "cmd_report.hpp"
+#include "cmd_sweep.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -26,6 +28,8 @@ int main(int argc, char** argv) {
   lb::app::add_ci_command(root);
   lb::app::add_bench_command(root);
   lb::app::add_dataset_command(root);
+  lb::app::add_sweep_command(root);
+  lb::app::add_eval_command(root);
   spdlog::set_pattern("%^%l%$: %v");
   try {
     root.parse(argc, argv);

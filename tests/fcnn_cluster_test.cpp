@@ -286,3 +286,56 @@ TEST(FcnnBox, ObstaclesFromClusters) {
   EXPECT_DOUBLE_EQ(obs[0].confidence, 0.7);
   EXPECT_EQ(obs[0].point_indices.size(), 4u);
 }
+
+TEST(FcnnCluster, CentreVoteIsTheObjectnessWeightedOffsetTarget) {
+  Scene s;
+  // Three cells all pointing at (5, 7); one with half the objectness pointing elsewhere would
+  // pull the mean, so give them equal objectness and check the exact vote.
+  s.object_cell(4, 6, 5, 7, 0.0, 1);
+  s.object_cell(4, 7, 5, 7, 0.0, 1);
+  s.object_cell(5, 7, 5, 7, 0.0, 1);
+  s.maps.at(lb::kChOffsetRow, 4, 6) =
+      1.5f;  // votes (5.5, 7) instead; still joins (5, 7) by rounding
+  const auto clusters = s.run();
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_NEAR(clusters[0].centre_row, (5.5 + 5 + 5) / 3.0, 1e-6);
+  EXPECT_NEAR(clusters[0].centre_col, 7.0, 1e-6);
+}
+
+TEST(FcnnBox, AmodalBoxCentresOnTheVoteAndEnclosesThePoints) {
+  EXPECT_FALSE(lb::amodal_box({}, 0.0, {0, 0}).valid);
+  // The back face of a van 10 m ahead (x = 10, y in [-1, 1]); the vote says its centre is 2.5 m
+  // further: the box spans x in [10, 15] and y in [-1, 1].
+  const std::vector<Eigen::Vector3d> back = {{10, -1, 0.2}, {10, 0, 1.0}, {10, 1, 2.2}};
+  const lb::FittedBox b = lb::amodal_box(back, 0.0, {12.5, 0.0});
+  ASSERT_TRUE(b.valid);
+  EXPECT_NEAR(b.box.centre.x(), 12.5, 1e-12);
+  EXPECT_NEAR(b.box.centre.y(), 0.0, 1e-12);
+  EXPECT_NEAR(b.box.centre.z(), 1.2, 1e-12);
+  EXPECT_NEAR(b.box.length_m, 5.0, 1e-12);
+  EXPECT_NEAR(b.box.width_m, 2.0, 1e-12);
+  EXPECT_NEAR(b.box.height_m, 2.0, 1e-12);
+}
+
+TEST(FcnnBox, AmodalObstacleMapsTheVoteThroughTheGrid) {
+  // Grid 64 cells over +-16 m: 0.5 m cells; cell (row 10.5, col 30) centre is x = 16 - 11 * 0.5
+  // = 10.5, y = 16 - 30.5 * 0.5 = 0.75.
+  lb::FcnnGridConfig grid;
+  grid.cells = 64;
+  grid.range_m = 16.0;
+  std::vector<lb::LidarPoint> pts(2);
+  pts[0].x = 10.0f;
+  pts[0].y = 0.0f;
+  pts[1].x = 10.0f;
+  pts[1].y = 1.5f;
+  lb::FcnnCluster c;
+  c.point_indices = {0, 1};
+  c.centre_row = 10.5;
+  c.centre_col = 30.0;
+  const auto obs = lb::fcnn_obstacles({c}, pts, lb::FcnnBoxMode::kAmodal, grid);
+  ASSERT_EQ(obs.size(), 1u);
+  EXPECT_NEAR(obs[0].centre.x(), 10.5, 1e-9);
+  EXPECT_NEAR(obs[0].centre.y(), 0.75, 1e-9);
+  EXPECT_NEAR(obs[0].length_m, 1.0, 1e-6);
+  EXPECT_NEAR(obs[0].width_m, 1.5, 1e-6);
+}

@@ -112,4 +112,15 @@ FittedBox heading_box(const std::vector<Eigen::Vector3d>& points, double yaw_rad
                          points);
 }
 
+FittedBox amodal_box(const std::vector<Eigen::Vector3d>& points, double yaw_rad,
+                     const Eigen::Vector2d& centre_xy) {
+  if (points.empty()) return {};
+  const Eigen::Vector2d u(std::cos(yaw_rad), std::sin(yaw_rad)), v(-u.y(), u.x());
+  const Extent e = extent_along(points, u);
+  const double cu = centre_xy.dot(u), cv = centre_xy.dot(v);
+  const double half_u = std::max(std::abs(e.min_u - cu), std::abs(e.max_u - cu));
+  const double half_v = std::max(std::abs(e.min_v - cv), std::abs(e.max_v - cv));
+  return box_from_extent({cu - half_u, cu + half_u, cv - half_v, cv + half_v}, yaw_rad, points);
+}
+
 }  // namespace lb

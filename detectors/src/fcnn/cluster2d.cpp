@@ -99,11 +99,15 @@ Graph build_graph(const FcnnMaps& maps, const std::vector<int>& point_cell, doub
   return g;
 }
 
-// Per-component means (Apollo's Filter and Classify) and the heading vote.
-void summarise(FcnnCluster& obs, const FcnnMaps& maps) {
-  double sum_cos = 0, sum_sin = 0;
+// Per-component means (Apollo's Filter and Classify), the heading vote and the centre vote.
+void summarise(FcnnCluster& obs, const FcnnMaps& maps, double cells_per_m) {
+  double sum_cos = 0, sum_sin = 0, sum_w = 0, sum_row = 0, sum_col = 0;
   for (const int cell : obs.cells) {
     const int r = cell / maps.cols, c = cell % maps.cols;
+    const double w = maps.at(kChObjectness, r, c);
+    sum_w += w;
+    sum_row += w * (r + maps.at(kChOffsetRow, r, c) * cells_per_m);
+    sum_col += w * (c + maps.at(kChOffsetCol, r, c) * cells_per_m);
     obs.score += maps.at(kChConfidence, r, c);
     obs.height_m += maps.at(kChHeight, r, c);
     for (int k = 0; k < kFcnnClasses; ++k) obs.class_probs[k] += maps.at(kChClass + k, r, c);
@@ -117,6 +121,8 @@ void summarise(FcnnCluster& obs, const FcnnMaps& maps) {
   const auto best = std::max_element(obs.class_probs.begin(), obs.class_probs.end());
   obs.cls = static_cast<ObjectClass>(best - obs.class_probs.begin());
   obs.yaw_rad = 0.5 * std::atan2(sum_sin, sum_cos);
+  obs.centre_row = sum_w > 0 ? sum_row / sum_w : obs.cells.front() / maps.cols;
+  obs.centre_col = sum_w > 0 ? sum_col / sum_w : obs.cells.front() % maps.cols;
 }
 
 }  // namespace
@@ -148,7 +154,7 @@ std::vector<FcnnCluster> cluster2d(const FcnnMaps& maps, const std::vector<int>&
     component[i] = root_id[root];
     all[root_id[root]].cells.push_back(i);
   }
-  for (FcnnCluster& obs : all) summarise(obs, maps);
+  for (FcnnCluster& obs : all) summarise(obs, maps, cells_per_m);
   for (std::size_t p = 0; p < points.size() && p < point_cell.size(); ++p) {
     const int cell = point_cell[p];
     if (cell < 0 || component[cell] < 0) continue;

@@ -25,7 +25,8 @@ FcnnDetector::FcnnDetector(const FcnnConfig& config, FcnnNet net)
 }
 
 std::vector<Obstacle> fcnn_obstacles(const std::vector<FcnnCluster>& clusters,
-                                     const std::vector<LidarPoint>& points, FcnnBoxMode mode) {
+                                     const std::vector<LidarPoint>& points, FcnnBoxMode mode,
+                                     const FcnnGridConfig& grid) {
   std::vector<Obstacle> out;
   out.reserve(clusters.size());
   for (const FcnnCluster& c : clusters) {
@@ -33,8 +34,18 @@ std::vector<Obstacle> fcnn_obstacles(const std::vector<FcnnCluster>& clusters,
     pts.reserve(c.point_indices.size());
     for (const std::uint32_t i : c.point_indices)
       pts.emplace_back(points[i].x, points[i].y, points[i].z);
-    const FittedBox fit =
-        mode == FcnnBoxMode::kHeading ? heading_box(pts, c.yaw_rad) : min_area_box(pts);
+    FittedBox fit;
+    if (mode == FcnnBoxMode::kHeading) {
+      fit = heading_box(pts, c.yaw_rad);
+    } else if (mode == FcnnBoxMode::kAmodal) {
+      // fcnn_cell_centre's mapping, at a fractional cell (row follows -x, column -y).
+      const double res = grid.cell_m();
+      const Eigen::Vector2d centre(grid.range_m - (c.centre_row + 0.5) * res,
+                                   grid.range_m - (c.centre_col + 0.5) * res);
+      fit = amodal_box(pts, c.yaw_rad, centre);
+    } else {
+      fit = min_area_box(pts);
+    }
     if (!fit.valid) continue;
     Obstacle o;
     o.id = static_cast<int>(out.size());
@@ -64,7 +75,7 @@ DetectionResult FcnnDetector::detect(const LidarFrame& frame) {
                                                       config_.grid.cells_per_m(), config_.cluster);
   result.timings.push_back({"clustering", ms_since(t0)});
   t0 = Clock::now();
-  result.obstacles = fcnn_obstacles(clusters, frame.points, config_.box);
+  result.obstacles = fcnn_obstacles(clusters, frame.points, config_.box, config_.grid);
   result.timings.push_back({"boxes", ms_since(t0)});
   return result;
 }

@@ -61,8 +61,10 @@ void parse_choices(FcnnConfig& c, const DetectorParams& p) {
       c.box = FcnnBoxMode::kMinArea;
     else if (it->second == "heading")
       c.box = FcnnBoxMode::kHeading;
+    else if (it->second == "amodal")
+      c.box = FcnnBoxMode::kAmodal;
     else
-      throw std::invalid_argument("box: '" + it->second + "' is not min_area or heading");
+      throw std::invalid_argument("box: '" + it->second + "' is not min_area, heading or amodal");
   }
   if (auto it = p.find("backend"); it != p.end()) {
     if (it->second == "opencv")

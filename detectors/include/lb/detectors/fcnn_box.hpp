@@ -25,4 +25,10 @@ FittedBox min_area_box(const std::vector<Eigen::Vector3d>& points);
 // Rectangle aligned with yaw_rad enclosing the points; length along yaw_rad.
 FittedBox heading_box(const std::vector<Eigen::Vector3d>& points, double yaw_rad);
 
+// Rectangle aligned with yaw_rad, centred on centre_xy (the network's estimate of the object's
+// centre), the smallest such that encloses the points: a van seen only from behind gets its
+// centre ahead of the visible face, not on it. Height = z extent of the points.
+FittedBox amodal_box(const std::vector<Eigen::Vector3d>& points, double yaw_rad,
+                     const Eigen::Vector2d& centre_xy);
+
 }  // namespace lb

@@ -51,6 +51,10 @@ struct FcnnCluster {
   std::array<double, kFcnnClasses> class_probs{};  // mean class scores
   ObjectClass cls = ObjectClass::kUnknown;         // argmax of class_probs
   double yaw_rad = 0.0;                            // 0.5 atan2(sum sin 2t, sum cos 2t)
+  // Where the cells' centre offsets point, objectness-weighted [cells, fractional]: the
+  // network's estimate of the whole object's centre, also for the faces the sensor cannot see.
+  double centre_row = 0.0;
+  double centre_col = 0.0;
 };
 
 // Clusters the object cells. `point_cell` maps each point to its cell (-1 dropped),

@@ -20,6 +20,7 @@ enum class FcnnBackend : std::uint8_t {
 enum class FcnnBoxMode : std::uint8_t {
   kMinArea,  // Apollo's MinBoxObjectBuilder: minimum-area rectangle over the convex hull
   kHeading,  // aligned with the network's heading output
+  kAmodal,   // heading-aligned, centred on the network's centre vote, enclosing the points
 };
 
 // The bird's-eye-view feature grid. Points are taken in the SENSOR frame, as Apollo does (its

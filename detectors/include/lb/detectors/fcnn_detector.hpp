@@ -23,15 +23,17 @@ class FcnnDetector : public Detector {
   FcnnNet net_;
 };
 
-// Turns Cluster2D output into obstacles (sensor frame) with the configured box builder.
+// Turns Cluster2D output into obstacles (sensor frame) with the configured box builder; the
+// grid maps the clusters' centre votes (cells) to metres for the amodal box.
 std::vector<Obstacle> fcnn_obstacles(const std::vector<FcnnCluster>& clusters,
-                                     const std::vector<LidarPoint>& points, FcnnBoxMode mode);
+                                     const std::vector<LidarPoint>& points, FcnnBoxMode mode,
+                                     const FcnnGridConfig& grid = {});
 
 // Parses the registry parameters. Keys: model (path; default models/fcnn_<variant>.onnx under
 // the source tree when that file exists), weights (.caffemodel), variant (full|compact),
 // grid (cells), range_m, channels (6|8), min_z_m, max_z_m, objectness_thresh,
 // confidence_thresh, height_thresh_m, min_points, use_all_grids (true|false),
-// box (min_area|heading), backend (opencv|cuda), threads.
+// box (min_area|heading|amodal), backend (opencv|cuda), threads.
 // The layers come from the model file; variant only picks the default file name.
 // Throws std::invalid_argument("key: why").
 FcnnConfig parse_fcnn_params(const DetectorParams& params);

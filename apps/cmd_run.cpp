@@ -1,4 +1,5 @@
-// `lidarbench run [SCENARIO] [--out DIR]`: the default scenario (the paper's run) end to end.
+// `lidarbench run [SCENARIO] [--out DIR] [--threads N] [--resume]`: the default scenario (the
+// paper's run) end to end; --resume continues a stopped run (docs/reliability.md).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -20,6 +21,8 @@ struct RunArgs {
   std::string scenario;
   std::string out;
   bool quiet = false;
+  int threads = 0;
+  bool resume = false;
 };
 
 void run_command(const RunArgs& a) {
@@ -29,6 +32,8 @@ void run_command(const RunArgs& a) {
   RunOptions opt;
   opt.out_dir = a.out;
   opt.progress = !a.quiet;
+  opt.threads = a.threads;
+  opt.resume = a.resume;
   // SIGINT / SIGTERM stop the run cleanly between ticks.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -39,6 +44,7 @@ void run_command(const RunArgs& a) {
       "%zu collisions -> %s\n",
       cfg.name.c_str(), s.sim_time_s, s.wall_s, s.ticks, s.lidar_frames, s.order_swaps,
       s.collisions, s.out_dir.string().c_str());
+  if (a.resume) std::printf("resumed: %d frames from the checkpoint\n", s.resumed_frames);
   if (s.interrupted)
     throw RuntimeError(cfg.name + ": interrupted at t = " + std::to_string(s.sim_time_s) +
                        " s; the run folder is marked incomplete");
@@ -57,6 +63,11 @@ void add_run_command(CLI::App& root) {
                   "Scenario file (default: scenarios/monza_serraglio_parabolica.yaml)");
   cmd->add_option("--out", args->out, "Run folder (default: out/<scenario name>/)");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
+  cmd->add_option("--threads", args->threads,
+                  "Threads of the libraries' pools (OpenCV, for the FCNN); 0 = their defaults")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--resume", args->resume,
+                "Continue the stopped (incomplete) run in --out DIR; outputs as if never stopped");
   cmd->callback([args] { run_command(*args); });
 }
 

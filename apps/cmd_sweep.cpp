@@ -1,7 +1,97 @@
+// `lidarbench sweep STUDY --out DIR [--jobs N] [--point I] [--shard K/N] [--count]` and
+// `lidarbench sweep merge DIR [--allow-partial]` (docs/sweeps.md). Exit 0 all points complete,
+// 1 a point failed or points are missing, 2 a bad study file.
 #include "cmd_sweep.hpp"
 
-namespace lb::app {
+#include <unistd.h>
 
-void add_sweep_command(CLI::App& /*root*/) {}
+#include <cstdio>
+#include <cstdlib>
+#include <lb/core/error.hpp>
+#include <lb/scenarios/sweep.hpp>
+#include <memory>
+
+namespace lb::app {
+namespace {
+
+struct SweepArgs {
+  std::string study;
+  std::string out;
+  std::string shard;
+  std::size_t point = 0;
+  bool count = false;
+  SweepOptions opt;
+  std::string merge_dir;
+  bool allow_partial = false;
+};
+
+// Progress lines on a terminal only: quiet in CI and when stdout is a file or a pipe.
+bool progress_wanted() { return isatty(STDOUT_FILENO) && std::getenv("CI") == nullptr; }
+
+void sweep_command(SweepArgs& a, bool point_given) {
+  if (a.study.empty())
+    throw ConfigError("lidarbench sweep", 0, "STUDY", "missing (or: sweep merge DIR)");
+  const Study study = load_study_file(a.study);  // every point validated (exit 2)
+  if (a.count) {
+    std::printf("%zu\n", study.point_count());
+    return;
+  }
+  SweepOptions opt = a.opt;
+  opt.out_dir = a.out.empty() ? "out/sweeps/" + study.name : a.out;
+  if (point_given) opt.point = a.point;
+  if (!a.shard.empty()) opt.shard = parse_sweep_shard(a.shard);
+  opt.progress = progress_wanted();
+  const std::size_t selected = sweep_selected_points(study.point_count(), opt).size();
+  if (opt.progress)
+    std::printf("sweep %s: %zu of %zu points, %d at a time -> %s\n", study.name.c_str(), selected,
+                study.point_count(), opt.jobs, opt.out_dir.string().c_str());
+  const SweepReport rep = run_sweep(study, opt);
+  for (const SweepPointResult& r : rep.points)
+    if (!r.ok) std::fprintf(stderr, "sweep: point %04zu failed: %s\n", r.index, r.failure.c_str());
+  if (rep.failed)
+    throw RuntimeError("sweep: " + std::to_string(rep.failed) + " of " +
+                       std::to_string(rep.points.size()) + " points failed (rerun to retry them)");
+  if (rep.table_written)
+    std::printf("sweep %s: %zu points -> %s\n", study.name.c_str(), rep.points.size(),
+                (opt.out_dir / "sweep.csv").string().c_str());
+}
+
+void merge_command(const SweepArgs& a) {
+  const SweepMerge m = merge_sweep(a.merge_dir, a.allow_partial);
+  if (!m.missing.empty())
+    std::fprintf(stderr, "sweep merge: %zu points missing (--allow-partial)\n", m.missing.size());
+  std::printf("sweep merge: %zu rows -> %s, %s\n", m.rows, m.csv.string().c_str(),
+              m.report.string().c_str());
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& root) {
+  auto a = std::make_shared<SweepArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "sweep", "Run a study's grid of scenario points (one process each); resumable, shardable");
+  cmd->add_option("study", a->study, "Study file (studies/*.yaml)");
+  cmd->add_option("--out", a->out, "Sweep folder (default: out/sweeps/<study name>)");
+  cmd->add_option("--jobs,-j", a->opt.jobs, "Points at a time (one process each)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  CLI::Option* point = cmd->add_option("--point", a->point, "Run only point I (0-based)");
+  CLI::Option* shard =
+      cmd->add_option("--shard", a->shard, "Run only the points with I % N == K (K/N, 0-based)");
+  point->excludes(shard);
+  cmd->add_option("--timeout", a->opt.timeout_s, "Seconds per point before it is killed (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("--count", a->count, "Print the number of points and exit");
+  CLI::App* merge = cmd->add_subcommand(
+      "merge", "Build sweep.csv and report.html from the point folders present");
+  merge->add_option("dir", a->merge_dir, "Sweep folder")->required();
+  merge->add_flag("--allow-partial", a->allow_partial, "Merge even when points are missing");
+  merge->callback([a] { merge_command(*a); });
+  cmd->callback([a, cmd, merge, point] {
+    if (cmd->got_subcommand(merge)) return;
+    sweep_command(*a, point->count() > 0);
+  });
+}
 
 }  // namespace lb::app

@@ -1,6 +1,10 @@
 // The LiDAR emulator's speed: one 10 Hz VLP-16 revolution on the generated Monza world
 // (lb::build_world_mesh) with box vans around, 16-wide packets against single rays, with and
 // without sensor motion during the sweep. Counter rays_per_s: rays cast per second, one core.
+// The project's path (split scene, packets of one laser over 16 firings) keeps the names that
+// scenarios/src/bench_report.cpp parses; the `baseline_*` cases are the former path (one
+// top-level scene with the world instanced, one packet per firing) and single steps between,
+// measured in the same run so their ratios hold on a loaded machine (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include <lb/core/pose.hpp>
@@ -17,8 +21,8 @@ struct Fixture {
   std::unique_ptr<lb::EmbreeScene> scene;
   lb::Pose T_start, T_end;
 
-  Fixture() {
-    scene = std::make_unique<lb::EmbreeScene>(device, lb::build_world_mesh(track));
+  explicit Fixture(lb::EmbreeSceneOptions options = {}) {
+    scene = std::make_unique<lb::EmbreeScene>(device, lb::build_world_mesh(track), options);
     lb::TriangleMesh van;
     van.add_box({-2.5f, -1.0f, 0.0f}, {2.5f, 1.0f, 2.5f}, lb::Material::kVehicleBody);
     const double s0 = 300.0;  // on the main straight
@@ -39,15 +43,27 @@ struct Fixture {
   }
 };
 
-Fixture& fixture() {
-  static Fixture f;
-  return f;
+enum class Variant { kDefault, kCombined, kNotRobust };
+
+Fixture& fixture(Variant v) {
+  static Fixture split;
+  if (v == Variant::kDefault) return split;
+  static Fixture combined([] {
+    lb::EmbreeSceneOptions o;
+    o.layout = lb::SceneLayout::kCombined;
+    return o;
+  }());
+  if (v == Variant::kCombined) return combined;
+  static Fixture not_robust([] {
+    lb::EmbreeSceneOptions o;
+    o.robust = false;
+    return o;
+  }());
+  return not_robust;
 }
 
-void BM_Vlp16Revolution(benchmark::State& state, lb::RayPath path, bool moving) {
-  Fixture& fx = fixture();
-  lb::LidarConfig cfg;
-  cfg.ray_path = path;
+void run_revolutions(benchmark::State& state, const Fixture& fx, const lb::LidarConfig& cfg,
+                     bool moving) {
   const lb::LidarScanner scanner(cfg);
   const lb::FiringGrid grid = lb::firing_grid(cfg, 0.0);
   const double rays = double(grid.end - grid.first) * cfg.spec.laser_count();
@@ -64,6 +80,19 @@ void BM_Vlp16Revolution(benchmark::State& state, lb::RayPath path, bool moving) 
   state.counters["points"] = double(points);
 }
 
+void BM_Vlp16Revolution(benchmark::State& state, lb::RayPath path, bool moving) {
+  lb::LidarConfig cfg;
+  cfg.ray_path = path;
+  run_revolutions(state, fixture(Variant::kDefault), cfg, moving);
+}
+
+// block: firing sequences per packet group (1 = one packet per firing, the former order).
+void BM_Vlp16Variant(benchmark::State& state, Variant scene, int block, bool moving) {
+  lb::LidarConfig cfg;
+  cfg.block_sequences = block;
+  run_revolutions(state, fixture(scene), cfg, moving);
+}
+
 BENCHMARK_CAPTURE(BM_Vlp16Revolution, packet16_static, lb::RayPath::kPacket16, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Vlp16Revolution, single_static, lb::RayPath::kSingle, false)
@@ -71,6 +100,14 @@ BENCHMARK_CAPTURE(BM_Vlp16Revolution, single_static, lb::RayPath::kSingle, false
 BENCHMARK_CAPTURE(BM_Vlp16Revolution, packet16_moving, lb::RayPath::kPacket16, true)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Vlp16Revolution, single_moving, lb::RayPath::kSingle, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Variant, baseline_combined_firing_moving, Variant::kCombined, 1, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Variant, combined_laser16_moving, Variant::kCombined, 16, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Variant, split_firing_moving, Variant::kDefault, 1, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Vlp16Variant, split_laser16_not_robust_moving, Variant::kNotRobust, 16, true)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

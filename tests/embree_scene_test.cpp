@@ -6,6 +6,8 @@
 #include <lb/core/pose.hpp>
 #include <lb/sim/embree_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
+#include <memory>
+#include <vector>
 
 namespace {
 
@@ -103,10 +105,11 @@ TEST_F(EmbreeSceneTest, VanInstanceIsLabelledAndMoves) {
   ASSERT_TRUE(hit.has_value());
   EXPECT_NEAR(hit->range_m, 17.5, 0.01);
   EXPECT_EQ(hit->label.actor_id, 7u);
-  // The world (an identity instance of its own scene) still answers as the world.
-  EXPECT_NE(scene.world_instance_id(), RTC_INVALID_GEOMETRY_ID);
-  EXPECT_EQ(scene.label(0, 0, scene.world_instance_id()).material, Material::kAsphalt);
-  EXPECT_EQ(scene.label(0, 2, scene.world_instance_id()).material, Material::kMetal);
+  // The world (its own static scene, no instance) still answers as the world.
+  EXPECT_NE(scene.world_handle(), nullptr);
+  EXPECT_EQ(scene.world_instance_id(), RTC_INVALID_GEOMETRY_ID);
+  EXPECT_EQ(scene.label(0, 0, RTC_INVALID_GEOMETRY_ID).material, Material::kAsphalt);
+  EXPECT_EQ(scene.label(0, 2, RTC_INVALID_GEOMETRY_ID).material, Material::kMetal);
   hit = scene.cast(Vector3d(0, 0, 1.8), Vector3d(0, 0, -1), 10.0);
   ASSERT_TRUE(hit.has_value());
   EXPECT_EQ(hit->label.actor_id, 0u);
@@ -158,7 +161,7 @@ TEST_F(EmbreeSceneTest, NormalToWorldRotatesInstanceNormals) {
   rh.ray.tfar = 100.0f;
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene.handle(), &ctx, &rh);
+  rtcIntersect1(scene.actors_handle(), &ctx, &rh);
   ASSERT_NE(rh.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
   const unsigned inst = rh.hit.instID[0];
   // Vehicle +x (forward) turns into world +y at t0 (yaw 90) and world -x at t1 (yaw 180).
@@ -170,6 +173,44 @@ TEST_F(EmbreeSceneTest, NormalToWorldRotatesInstanceNormals) {
   // World normals are only normalised.
   const Vector3d nw = scene.normal_to_world(Vector3d(0, 0, 3), RTC_INVALID_GEOMETRY_ID, 0.0f);
   EXPECT_NEAR((nw - Vector3d(0, 0, 1)).norm(), 0.0, 1e-12);
+}
+
+// The former single top-level scene (the world an identity instance beside the actors) and the
+// split one (flat static world, actors apart) answer every ray the same, ROBUST or not.
+TEST_F(EmbreeSceneTest, SplitAndCombinedLayoutsGiveTheSameHits) {
+  lb::EmbreeSceneOptions combined;
+  combined.layout = lb::SceneLayout::kCombined;
+  lb::EmbreeSceneOptions fast;
+  fast.robust = false;
+  std::vector<std::unique_ptr<lb::EmbreeScene>> scenes;
+  for (const auto& o : {lb::EmbreeSceneOptions{}, combined, fast}) {
+    scenes.push_back(std::make_unique<lb::EmbreeScene>(device, road_and_barrier(), o));
+    scenes.back()->add_actor(7, lb::make_van_mesh());
+    scenes.back()->set_actor_motion(7, lb::planar_pose(20, 0, 0, 0),
+                                    lb::planar_pose(25, 1, 0, 0.1));
+    scenes.back()->commit();
+  }
+  EXPECT_EQ(scenes[1]->world_handle(), nullptr);
+  EXPECT_NE(scenes[1]->world_instance_id(), RTC_INVALID_GEOMETRY_ID);
+  EXPECT_EQ(scenes[1]->label(0, 2, scenes[1]->world_instance_id()).material, Material::kMetal);
+  int actor_hits = 0, world_hits = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double a = 2 * M_PI * i / 200.0, t = (i % 5) / 4.0;
+    const Vector3d dir = Vector3d(std::cos(a), std::sin(a), -0.05 * (i % 3)).normalized();
+    const auto ref = scenes[0]->cast(Vector3d(0, 0.3, 1.2), dir, 100.0, float(t));
+    for (size_t k = 1; k < scenes.size(); ++k) {
+      const auto h = scenes[k]->cast(Vector3d(0, 0.3, 1.2), dir, 100.0, float(t));
+      ASSERT_EQ(h.has_value(), ref.has_value()) << i << " layout " << k;
+      if (!h) continue;
+      EXPECT_NEAR(h->range_m, ref->range_m, 1e-4) << i;
+      EXPECT_EQ(h->label.actor_id, ref->label.actor_id) << i;
+      EXPECT_EQ(h->label.material, ref->label.material) << i;
+      EXPECT_NEAR((h->normal_world - ref->normal_world).norm(), 0.0, 1e-5) << i;
+    }
+    if (ref) (ref->label.actor_id == 7 ? actor_hits : world_hits)++;
+  }
+  EXPECT_GT(actor_hits, 0);  // the van in front (time-dependent) and the world around it
+  EXPECT_GT(world_hits, 0);
 }
 
 TEST_F(EmbreeSceneTest, UnknownActorThrows) {

@@ -1,4 +1,5 @@
-# The example detector plugin, and a bad-ABI fixture for tests/plugin_test.cpp.
+# The example detector plugin, a bad-ABI fixture for tests/plugin_test.cpp and a faulty one
+# (throws / crashes on chosen frames) for tests/robustness_test.cpp.
 # Added from the top-level CMakeLists.txt after add_subdirectory(tests):
 #   add_subdirectory(examples/plugin)
 # A plugin uses only lidarbench's headers (never its static libraries), and Eigen for types.hpp.
@@ -15,6 +16,7 @@ endfunction()
 
 lb_add_plugin(lb_example_plugin height_grid_detector.cpp)
 lb_add_plugin(lb_bad_abi_plugin bad_abi_plugin.cpp)
+lb_add_plugin(lb_faulty_plugin faulty_plugin.cpp)
 
 # The plugin test loads both by path.
 if(TARGET plugin_test)
@@ -22,4 +24,11 @@ if(TARGET plugin_test)
   target_compile_definitions(plugin_test PRIVATE
     LB_EXAMPLE_PLUGIN="$<TARGET_FILE:lb_example_plugin>"
     LB_BAD_ABI_PLUGIN="$<TARGET_FILE:lb_bad_abi_plugin>")
+endif()
+
+# The robustness test runs scenarios with the throwing / crashing fixture.
+if(TARGET robustness_test)
+  add_dependencies(robustness_test lb_faulty_plugin)
+  target_compile_definitions(robustness_test PRIVATE
+    LB_FAULTY_PLUGIN="$<TARGET_FILE:lb_faulty_plugin>")
 endif()

@@ -31,19 +31,34 @@ nlohmann::json obstacle_json(std::uint64_t frame, double t_s, const Obstacle& o)
 
 }  // namespace
 
-DetectionStage::DetectionStage(const ScenarioConfig& cfg, const std::filesystem::path& run_dir)
-    : cfg_(cfg), dir_(run_dir) {
+bool detector_carries_state(const DetectorSpec& spec) {
+  if (!spec.plugin.empty()) return true;
+  if (spec.name == "fcnn") return false;
+  if (spec.name == "geometric" || spec.name == "geometric_lshape") {
+    const auto it = spec.params.find("tracking");
+    return it == spec.params.end() || it->second != "false";
+  }
+  return true;
+}
+
+DetectionStage::DetectionStage(const ScenarioConfig& cfg, const std::filesystem::path& run_dir,
+                               RestoredCheckpoint restored, std::size_t checkpoint_frames)
+    : cfg_(cfg), dir_(run_dir), restored_(std::move(restored)) {
   for (size_t i = 0; i < cfg.vehicles.size(); ++i)
     if (cfg.vehicles[i].name == cfg.ego) ego_id_ = static_cast<std::uint32_t>(i + 1);
   if (cfg.outputs.gt) gt_csv_ = std::make_unique<GtCsvWriter>(dir_ / "gt.csv");
   if (!cfg.detectors.empty()) std::filesystem::create_directories(dir_ / "detections");
   for (const DetectorSpec& d : cfg.detectors) {
     Entry e{d.name,
+            detector_carries_state(d),
             d.plugin.empty() ? detector_registry().create(d.name, d.params)
                              : load_detector_plugin(d.plugin, d.name, d.params),
-            std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl"))};
+            std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl")),
+            {}};
     detectors_.push_back(std::move(e));
   }
+  if (checkpoint_frames > 0 && !detectors_.empty())
+    checkpoint_ = std::make_unique<CheckpointWriter>(dir_, checkpoint_frames);
 }
 
 eval::DetectorFrame DetectionStage::run_detector(Entry& e, const LidarFrame& frame) {
@@ -57,13 +72,39 @@ eval::DetectorFrame DetectionStage::run_detector(Entry& e, const LidarFrame& fra
     // A detector that throws on one frame is recorded as failed on that frame; the run goes on.
     spdlog::warn("detector '{}' failed on frame {}: {}", e.name, frame.index, ex.what());
     out.failed = true;
-    ++failed_frames_;
+  } catch (...) {
+    spdlog::warn("detector '{}' failed on frame {}: a non-standard exception", e.name, frame.index);
+    out.failed = true;
   }
   out.frame_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  for (const Obstacle& o : out.obstacles)
-    e.jsonl->stream() << obstacle_json(frame.index, frame.t_end_s, o).dump() << '\n';
   return out;
+}
+
+eval::DetectorFrame DetectionStage::restore_or_run(Entry& e, const LidarFrame& frame) {
+  if (frame.index >= restored_.frames.size()) return run_detector(e, frame);
+  const FrameDetections& saved = restored_.frames[frame.index];
+  const auto it = saved.find(e.name);
+  if (it == saved.end()) return run_detector(e, frame);  // a detector added since: run it
+  if (e.stateful) {
+    // Rebuild the detector's state; its output must be the checkpointed one (determinism).
+    eval::DetectorFrame again = run_detector(e, frame);
+    again.frame_ms = it->second.frame_ms;
+    again.timings = it->second.timings;
+    if (detector_frame_json(again) != detector_frame_json(it->second))
+      spdlog::warn("detector '{}' gave another result on frame {} than before the resume", e.name,
+                   frame.index);
+  }
+  return it->second;  // with the original attempt's timings
+}
+
+void DetectionStage::record(Entry& e, const LidarFrame& frame, const eval::DetectorFrame& d) {
+  if (d.failed) {
+    e.failed_indices.push_back(frame.index);
+    ++failed_frames_;
+  }
+  for (const Obstacle& o : d.obstacles)
+    e.jsonl->stream() << obstacle_json(frame.index, frame.t_end_s, o).dump() << '\n';
 }
 
 void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorState>& actors,
@@ -81,9 +122,19 @@ void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorSta
   for (const ActorGroundTruth& a : gt.actors)
     ef.gt.push_back({a.actor_id, a.cls, a.box_sensor, a.name == cfg_.target, a.n_points});
   // 3. ... and every detector's obstacles.
-  for (Entry& e : detectors_) ef.detections[e.name] = run_detector(e, frame);
+  FrameDetections done;
+  for (Entry& e : detectors_) {
+    eval::DetectorFrame d = restore_or_run(e, frame);
+    record(e, frame, d);
+    ef.detections[e.name] = std::move(d);
+  }
+  if (checkpoint_) checkpoint_->add(frame.index, ef.detections);
   maybe_snapshot(frame, ef);
   evaluator_.add(ef);
+}
+
+void DetectionStage::flush_checkpoint() {
+  if (checkpoint_) checkpoint_->flush();
 }
 
 void DetectionStage::maybe_snapshot(const LidarFrame& frame, const eval::EvalFrame& ef) {
@@ -112,9 +163,24 @@ void DetectionStage::finish(const std::string& config_text) {
   for (Entry& e : detectors_) e.jsonl->commit();
   eval::ReportOptions opt;
   opt.title = "lidarbench: " + cfg_.name;
-  const eval::ReportResult r = eval::write_run_report(dir_, evaluator_.metrics(), evaluator_.rows(),
-                                                      {config_text, snapshots_}, opt);
+  eval::write_eval_outputs(dir_, evaluator_.metrics(), evaluator_.rows(),
+                           {config_text, snapshots_});
+  add_failed_indices();
+  if (!cfg_.outputs.report) return;  // results.json and per_frame.csv only
+  const eval::ReportResult r = eval::render_report(dir_, opt);
   if (!r.plots_ok) spdlog::warn("report without plots: {}", r.plot_error);
+}
+
+void DetectionStage::add_failed_indices() const {
+  // results.json lists, per detector, the frames on which detect() threw (with the count
+  // "failed_frames" the evaluation already writes).
+  const std::filesystem::path file = dir_ / eval::kResultsJson;
+  nlohmann::json j = eval::read_json_file(file);
+  if (!j.contains("detectors") || !j["detectors"].is_object()) return;
+  for (const Entry& e : detectors_)
+    if (j["detectors"].contains(e.name) && j["detectors"][e.name].is_object())
+      j["detectors"][e.name]["failed_frame_indices"] = e.failed_indices;
+  write_file_atomic(file, j.dump(2) + "\n");
 }
 
 }  // namespace lb

@@ -1,7 +1,8 @@
 #pragma once
 // The detector and evaluation stage of the runner: every configured detector on every LiDAR
 // frame (failures caught and recorded per frame), detections/NAME.jsonl, the exact ground truth
-// (gt.csv), and the per-frame records the evaluation summarises.
+// (gt.csv), the per-frame records the evaluation summarises, and the per-frame checkpoint that
+// lets a stopped run be resumed (checkpoint.hpp).
 #include <filesystem>
 #include <lb/core/atomic_file.hpp>
 #include <lb/detectors/detector.hpp>
@@ -14,27 +15,47 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint.hpp"
+
 namespace lb {
+
+// True when the detector may carry state from frame to frame, so that a resumed run must
+// replay it on the frames already checkpointed (their outputs still come from the
+// checkpoint). Built-in: fcnn is stateless, geometric* are stateless with `tracking: false`;
+// plugins are assumed stateful.
+bool detector_carries_state(const DetectorSpec& spec);
 
 class DetectionStage {
  public:
-  DetectionStage(const ScenarioConfig& cfg, const std::filesystem::path& run_dir);
+  // `restored`: the detector outputs of frames 0..n-1 from an earlier attempt (empty for a
+  // fresh run); `checkpoint_frames`: frames per checkpoint chunk (0 = no checkpoint).
+  DetectionStage(const ScenarioConfig& cfg, const std::filesystem::path& run_dir,
+                 RestoredCheckpoint restored = {}, std::size_t checkpoint_frames = 0);
   // One frame: ground truth, detectors, evaluation record. `actors` are the exact states at
   // the frame's end; `rtk_target_xy` the RTK reference of the target in the ego frame.
   void process(const LidarFrame& frame, const std::vector<ActorState>& actors,
                const std::string& phase, const std::optional<Eigen::Vector2d>& rtk_target_xy);
-  // Commits gt.csv and the detections, and writes results.json, per_frame.csv and report.html.
+  // Writes the buffered checkpoint frames (on a stop).
+  void flush_checkpoint();
+  // Commits gt.csv and the detections, and writes results.json (with each detector's
+  // failed_frame_indices), per_frame.csv and report.html.
   void finish(const std::string& config_text);
   std::size_t failed_frames() const { return failed_frames_; }
+  std::size_t restored_frames() const { return restored_.frames.size(); }
 
  private:
   struct Entry {
     std::string name;
+    bool stateful = true;
     std::unique_ptr<Detector> detector;
     std::unique_ptr<AtomicOfstream> jsonl;
+    std::vector<std::uint64_t> failed_indices;
   };
   eval::DetectorFrame run_detector(Entry& e, const LidarFrame& frame);
+  eval::DetectorFrame restore_or_run(Entry& e, const LidarFrame& frame);
+  void record(Entry& e, const LidarFrame& frame, const eval::DetectorFrame& d);
   void maybe_snapshot(const LidarFrame& frame, const eval::EvalFrame& ef);
+  void add_failed_indices() const;
 
   const ScenarioConfig& cfg_;
   std::filesystem::path dir_;
@@ -45,6 +66,8 @@ class DetectionStage {
   std::vector<eval::BevSnapshot> snapshots_;
   std::vector<std::string> snapshot_phases_;
   std::size_t failed_frames_ = 0;
+  RestoredCheckpoint restored_;
+  std::unique_ptr<CheckpointWriter> checkpoint_;
 };
 
 }  // namespace lb

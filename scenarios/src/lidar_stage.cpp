@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <lb/core/atomic_file.hpp>
+#include <lb/core/pose.hpp>
+#include <lb/scenarios/phases.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>
@@ -10,7 +13,11 @@ namespace lb {
 
 LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
                        const std::filesystem::path& run_dir)
-    : cfg_(cfg), device_(std::make_shared<EmbreeDevice>()), scanner_(cfg.lidar) {
+    : cfg_(cfg),
+      track_(track),
+      run_dir_(run_dir),
+      device_(std::make_shared<EmbreeDevice>()),
+      scanner_(cfg.lidar) {
   // 1. The static world, committed once.
   WorldConfig world;
   world.seed = cfg.seed;
@@ -18,6 +25,7 @@ LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
   // 2. Every vehicle but the ego as an instance (the roof sensor does not see its own car).
   for (size_t i = 0; i < cfg.vehicles.size(); ++i) {
     const VehicleType& t = cfg.vehicles[i].type;
+    if (cfg.vehicles[i].name == cfg.target) target_index_ = i;
     if (cfg.vehicles[i].name == cfg.ego) {
       ego_index_ = i;
       continue;
@@ -44,6 +52,8 @@ std::vector<LidarFrame> LidarStage::poll(double t_now_s, const PoseHistory& hist
   while ((next_sweep_ + 1) * T <= t_now_s + 1e-9) {
     out.push_back(cast(next_sweep_ * T, history));
     write(out.back());
+    index(out.back(), history);
+    point_stats_.add(out.back());
     ++next_sweep_;
   }
   return out;
@@ -81,8 +91,60 @@ void LidarStage::write(const LidarFrame& frame) {
   }
 }
 
+namespace {
+
+const char* format_name(FrameFormat f) {
+  switch (f) {
+    case FrameFormat::kPcd:
+      return "pcd";
+    case FrameFormat::kBin:
+      return "bin";
+    case FrameFormat::kPcap:
+      return "pcap";
+    default:
+      return "none";
+  }
+}
+
+// A pose as its 4x4 matrix, row-major.
+nlohmann::json matrix_json(const Pose& T) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) j.push_back(T.matrix()(r, c));
+  return j;
+}
+
+}  // namespace
+
+void LidarStage::index(const LidarFrame& frame, const PoseHistory& history) {
+  // The phase as the runner classifies it for the evaluation: exact states at the sweep end
+  // (the history already brackets t_end_s, so later ticks do not change the interpolation).
+  std::string phase = "none";
+  if (ego_index_ != target_index_) {
+    const std::vector<ActorState> a = history.at(frame.t_end_s);
+    phase = to_string(classify_phase(track_, a[ego_index_], a[target_index_]));
+  }
+  index_.push_back({{"frame", frame.index},
+                    {"t_start_s", frame.t_start_s},
+                    {"t_end_s", frame.t_end_s},
+                    {"n_points", frame.points.size()},
+                    {"phase", phase},
+                    {"T_world_sensor_end", matrix_json(frame.T_world_sensor_end)}});
+}
+
 void LidarStage::finish() {
   if (pcap_) pcap_->close();
+  const SensorMount& m = cfg_.lidar.mount;
+  const nlohmann::json doc = {{"ego", cfg_.ego},
+                              {"target", cfg_.target},
+                              {"sweep_period_s", scanner_.sweep_period_s()},
+                              {"frames_format", format_name(cfg_.outputs.frames)},
+                              {"mount",
+                               {{"height_above_ground_m", m.height_above_ground_m},
+                                {"T_vehicle_sensor", matrix_json(m.T_vehicle_sensor)}}},
+                              {"frames", index_}};
+  write_file_atomic(run_dir_ / "lidar_frames.json", doc.dump() + "\n");
+  eval::write_point_stats(run_dir_ / eval::kPointStatsJson, point_stats_);
 }
 
 }  // namespace lb

@@ -1,13 +1,16 @@
 #pragma once
 // The LiDAR stage of the runner: the Embree scene of the world and the vehicles, the scanner
-// on the ego, and the optional frame files (PCD, KITTI .bin or a VLP-16 pcap).
+// on the ego, and the optional frame files (PCD, KITTI .bin or a VLP-16 pcap); the frame
+// index lidar_frames.json (offline evaluation, docs/offline_eval.md) and point_stats.json.
 #include <filesystem>
+#include <lb/eval/point_stats.hpp>
 #include <lb/scenarios/scenario.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <lb/sim/embree_scene.hpp>
 #include <lb/sim/track.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "pose_history.hpp"
@@ -19,15 +22,18 @@ class LidarStage {
   LidarStage(const ScenarioConfig& cfg, const Track& track, const std::filesystem::path& run_dir);
   // Casts every sweep whose end time has been simulated; returns the frames in time order.
   std::vector<LidarFrame> poll(double t_now_s, const PoseHistory& history);
-  void finish();  // commits the capture
+  void finish();  // commits the capture, lidar_frames.json and point_stats.json
   double period_s() const { return scanner_.sweep_period_s(); }
 
  private:
   LidarFrame cast(double t0_s, const PoseHistory& history);
   void write(const LidarFrame& frame);
+  void index(const LidarFrame& frame, const PoseHistory& history);
 
   const ScenarioConfig& cfg_;
-  size_t ego_index_ = 0;
+  const Track& track_;
+  std::filesystem::path run_dir_;
+  size_t ego_index_ = 0, target_index_ = 0;
   std::filesystem::path frames_dir_;
   std::shared_ptr<EmbreeDevice> device_;
   std::unique_ptr<EmbreeScene> scene_;
@@ -35,6 +41,8 @@ class LidarStage {
   std::unique_ptr<Vlp16PcapWriter> pcap_;
   long next_sweep_ = -1;  // index k of the next sweep [k/f, (k+1)/f]
   std::uint64_t frames_ = 0;
+  nlohmann::json index_ = nlohmann::json::array();  // lidar_frames.json "frames"
+  eval::PointStats point_stats_;
 };
 
 }  // namespace lb

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/eval/point_stats.hpp>
 #include <lb/eval/report.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/replay.hpp>
@@ -118,6 +119,7 @@ struct RunState {
   std::uint64_t frame = 0;
   std::size_t obstacles = 0, failed = 0;
   std::set<std::string> scales;
+  eval::PointStats point_stats;  // point_stats.json, for `lidarbench compare` (sim vs real)
 };
 
 void add_snapshot(RunState& s, double t_s, const LidarFrame& f,
@@ -136,6 +138,7 @@ void add_snapshot(RunState& s, double t_s, const LidarFrame& f,
 void process_frame(RunState& s, const ReplayOptions& o, Detector& det, ReplayFrame& rf,
                    std::size_t n_inputs) {
   rf.frame.index = s.frame;
+  s.point_stats.add(rf.frame);
   eval::DetectorFrame df;
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -230,6 +233,7 @@ ReplaySummary run_replay(const ReplayOptions& o) {
   info["failed_frames"] = s.failed;
   info["kitti_intensity_scales"] = s.scales;
   info["status"] = "complete";
+  eval::write_point_stats(tmp.path / eval::kPointStatsJson, s.point_stats);
   write_file_atomic(tmp.path / "run.json", info.dump(2) + "\n");
   fs::rename(tmp.path, out, ec);
   if (ec) throw RuntimeError("cannot move the run to " + out.string() + ": " + ec.message());

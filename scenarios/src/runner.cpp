@@ -1,11 +1,13 @@
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
+#include <lb/detectors/fcnn_model.hpp>
 #include <lb/scenarios/phases.hpp>
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/run_folder.hpp>
@@ -16,6 +18,7 @@
 #include <memory>
 #include <sstream>
 
+#include "checkpoint.hpp"
 #include "detection_stage.hpp"
 #include "gnss_stage.hpp"
 #include "lidar_stage.hpp"
@@ -23,6 +26,32 @@
 
 namespace lb {
 namespace {
+
+constexpr double kSwapHysteresis_m = 1.0;  // a gap sign must hold beyond this to count [m]
+
+std::string scenario_text(const ScenarioConfig& cfg) {
+  std::ifstream in(cfg.file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The scenario's identity for --resume: its file and what the loader resolved into it.
+std::string run_hash(const ScenarioConfig& cfg) {
+  return scenario_hash(cfg.name + "\n" + std::to_string(cfg.seed) + "\n" + scenario_text(cfg));
+}
+
+// Marks an existing run.json failed; a second failure (the disk) leaves it as it was.
+void mark_failed(const std::filesystem::path& dir, const std::string& why) {
+  try {
+    nlohmann::json info = read_run_info(dir);
+    if (!info.is_object()) return;
+    info["status"] = "failed";
+    info["error"] = why;
+    write_file_atomic(dir / "run.json", info.dump(2) + "\n");
+  } catch (const std::exception&) {
+  }
+}
 
 // Fixed-precision CSV rows, so the same run gives byte-identical files.
 class CsvFile {
@@ -44,11 +73,18 @@ class CsvFile {
 
 class Run {
  public:
-  Run(const ScenarioConfig& cfg, const RunOptions& opt)
+  Run(const ScenarioConfig& cfg, const RunOptions& opt, const std::string& hash,
+      RestoredCheckpoint restored)
       : cfg_(cfg),
         should_stop_(opt.should_stop),
+        on_tick_(opt.on_tick),
         track_(load_track(cfg.track)),
-        folder_(opt.out_dir, {{"scenario", cfg.name}, {"seed", cfg.seed}, {"version", "0.1.0"}}),
+        folder_(opt.out_dir, {{"scenario", cfg.name},
+                              {"seed", cfg.seed},
+                              {"version", "0.1.0"},
+                              {"scenario_hash", hash},
+                              {"threads", opt.threads},
+                              {"resumed", opt.resume}}),
         trajectories_(folder_.path("trajectories.csv"),
                       "t_s,vehicle,x_m,y_m,z_m,yaw_rad,speed_mps,lane,s_m"),
         phases_(folder_.path("phases.csv"), "t_s,phase"),
@@ -67,7 +103,8 @@ class Run {
       rtk_lag_s_ = std::max(rtk_lag_s_, g.latency_s + 2.0 / g.rate_hz);
     if (cfg.lidar_enabled) {
       lidar_ = std::make_unique<LidarStage>(cfg, track_, folder_.dir());
-      detection_ = std::make_unique<DetectionStage>(cfg, folder_.dir());
+      detection_ = std::make_unique<DetectionStage>(cfg, folder_.dir(), std::move(restored),
+                                                    opt.checkpoint_frames);
     }
   }
 
@@ -83,9 +120,11 @@ class Run {
         break;
       }
       tick();
+      if (on_tick_) on_tick_(traffic_->time_s());
       progress_.update(traffic_->time_s());
     }
     while (!pending_.empty()) evaluate_next();
+    if (detection_) detection_->flush_checkpoint();
     progress_.finish();
     trajectories_.commit();
     phases_.commit();
@@ -96,10 +135,11 @@ class Run {
     s.out_dir = folder_.dir();
     s.sim_time_s = traffic_->time_s();
     s.ticks = ticks_;
-    s.order_swaps = count_order_swaps(gaps_m_);
+    s.order_swaps = order_swaps_;
     s.collisions = traffic_->collisions().size();
     s.lidar_frames = frames_;
     s.interrupted = interrupted;
+    s.resumed_frames = detection_ ? static_cast<int>(detection_->restored_frames()) : 0;
     s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     folder_.update_info({{"sim_time_s", s.sim_time_s},
                          {"ticks", s.ticks},
@@ -108,8 +148,12 @@ class Run {
                          {"lidar_frames", s.lidar_frames},
                          {"failed_detector_frames", detection_ ? detection_->failed_frames() : 0},
                          {"wall_s", s.wall_s},
-                         {"interrupted", interrupted}});
-    if (!interrupted) folder_.mark_complete();
+                         {"interrupted", interrupted},
+                         {"resumed_frames", s.resumed_frames}});
+    if (!interrupted) {
+      clear_checkpoint(folder_.dir());  // a complete run needs none
+      folder_.mark_complete();
+    }
     return s;
   }
 
@@ -143,12 +187,7 @@ class Run {
     pending_.pop_front();
   }
 
-  std::string config_text() const {
-    std::ifstream in(cfg_.file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  std::string config_text() const { return scenario_text(cfg_); }
 
   void record() {
     const double t = traffic_->time_s();
@@ -161,11 +200,15 @@ class Run {
     const ActorState& ego = traffic_->states()[ego_];
     const ActorState& target = traffic_->states()[target_];
     phases_.row("%.3f,%s\n", t, to_string(classify_phase(track_, ego, target)));
-    gaps_m_.push_back(along_track_gap_m(track_, ego, target));
+    // Counted as the run goes (a long soak must not keep every tick's gap).
+    const double gap_m = along_track_gap_m(track_, ego, target);
+    order_swaps_ += count_order_swaps({last_gap_m_, gap_m}, kSwapHysteresis_m);
+    if (std::abs(gap_m) >= kSwapHysteresis_m) last_gap_m_ = gap_m;
   }
 
   const ScenarioConfig& cfg_;
   std::function<bool()> should_stop_;
+  std::function<void(double)> on_tick_;
   Track track_;
   RunFolder folder_;
   CsvFile trajectories_;
@@ -181,7 +224,8 @@ class Run {
   double rtk_lag_s_ = 0.0;
   size_t ego_ = 0, target_ = 0;
   int ticks_ = 0;
-  std::vector<double> gaps_m_;
+  double last_gap_m_ = 0.0;  // the last gap beyond the hysteresis (0: none yet)
+  int order_swaps_ = 0;
 };
 
 }  // namespace
@@ -189,8 +233,26 @@ class Run {
 RunSummary run_scenario(const ScenarioConfig& cfg, const RunOptions& options) {
   RunOptions opt = options;
   if (opt.out_dir.empty()) opt.out_dir = std::filesystem::path("out") / cfg.name;
-  Run run(cfg, opt);
-  return run.run();
+  const std::string hash = run_hash(cfg);
+  RestoredCheckpoint restored;
+  if (opt.resume) {
+    check_resumable(opt.out_dir, hash);  // refuses before anything is written
+    restored = read_checkpoint(opt.out_dir);
+  } else {
+    clear_checkpoint(opt.out_dir);  // a fresh run never mixes with an earlier attempt's
+  }
+  remove_stale_temporaries(opt.out_dir);  // what a killed or crashed attempt left open
+  if (opt.threads > 0) set_fcnn_threads(opt.threads);
+  try {
+    Run run(cfg, opt, hash, std::move(restored));
+    return run.run();
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // run.json says why; a folder this run did not get to write into is left alone.
+    mark_failed(opt.out_dir, e.what());
+    throw RuntimeError(e.what());
+  }
 }
 
 }  // namespace lb

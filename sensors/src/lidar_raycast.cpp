@@ -11,18 +11,33 @@ CastHit make_hit(const EmbreeScene& scene, const CastRay& ray, float tfar, float
   if (geom_id == RTC_INVALID_GEOMETRY_ID) return h;
   h.hit = true;
   h.range_m = tfar;
-  Eigen::Vector3d n(ngx, ngy, ngz);
-  // The world (an identity instance, or no instance) reports Ng in world axes; actors in
-  // their object space.
+  // The world (no instance, or an identity one) reports Ng in world axes; actors in their
+  // object space. |cos| = |Ng . d| / |Ng| for the unit ray direction d, in float for the world.
   if (inst_id != RTC_INVALID_GEOMETRY_ID && inst_id != scene.world_instance_id()) {
-    n = scene.normal_to_world(n, inst_id, ray.time);
+    const Eigen::Vector3d n =
+        scene.normal_to_world(Eigen::Vector3d(ngx, ngy, ngz), inst_id, ray.time);
+    h.cos_incidence = static_cast<float>(std::abs(n.dot(ray.dir_world.cast<double>())));
   } else {
-    const double len = n.norm();
-    n = len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::UnitZ();
+    const float len2 = ngx * ngx + ngy * ngy + ngz * ngz;
+    const float dot = ngx * ray.dir_world.x() + ngy * ray.dir_world.y() + ngz * ray.dir_world.z();
+    h.cos_incidence = len2 > 0.0f ? std::min(1.0f, std::abs(dot) / std::sqrt(len2)) : 1.0f;
   }
-  h.cos_incidence = static_cast<float>(std::abs(n.dot(ray.dir_world.cast<double>())));
   h.label = scene.label(geom_id, prim_id, inst_id);
   return h;
+}
+
+// kSplit: the static world first, then the actors nearer than its hit (tfar); kCombined: one call.
+void intersect1(const EmbreeScene& scene, RTCIntersectContext& ctx, RTCRayHit& rh) {
+  if (RTCScene world = scene.world_handle()) rtcIntersect1(world, &ctx, &rh);
+  if (scene.has_actors() || scene.layout() == SceneLayout::kCombined)
+    rtcIntersect1(scene.actors_handle(), &ctx, &rh);
+}
+
+void intersect16(const EmbreeScene& scene, RTCIntersectContext& ctx, const int* valid,
+                 RTCRayHit16& rh) {
+  if (RTCScene world = scene.world_handle()) rtcIntersect16(valid, world, &ctx, &rh);
+  if (scene.has_actors() || scene.layout() == SceneLayout::kCombined)
+    rtcIntersect16(valid, scene.actors_handle(), &ctx, &rh);
 }
 
 void cast_single(const EmbreeScene& scene, RTCIntersectContext& ctx, const CastRay& ray,
@@ -42,7 +57,7 @@ void cast_single(const EmbreeScene& scene, RTCIntersectContext& ctx, const CastR
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene.handle(), &ctx, &rh);
+  intersect1(scene, ctx, rh);
   out = make_hit(scene, ray, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.hit.geomID,
                  rh.hit.primID, rh.hit.instID[0]);
 }
@@ -69,7 +84,7 @@ void cast_packet(const EmbreeScene& scene, RTCIntersectContext& ctx, const CastR
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
-  rtcIntersect16(valid, scene.handle(), &ctx, &rh);
+  intersect16(scene, ctx, valid, rh);
   for (int i = 0; i < n; ++i)
     out[i] = make_hit(scene, rays[i], rh.ray.tfar[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i],
                       rh.hit.Ng_z[i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.instID[0][i]);
@@ -84,7 +99,8 @@ void cast_rays(const EmbreeScene& scene, RayPath path, const CastRay* rays, int 
     for (int i = 0; i < n; ++i) cast_single(scene, ctx, rays[i], hits[i]);
     return;
   }
-  // Rays of one firing sequence leave one point in nearly the same direction band: coherent.
+  // The scanner hands packets of one laser over consecutive firings: rays from nearly one
+  // point, a fraction of a degree apart (LidarConfig::block_sequences).
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   for (int i = 0; i < n; i += 16) cast_packet(scene, ctx, rays + i, std::min(16, n - i), hits + i);
 }

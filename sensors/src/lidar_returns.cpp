@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <lb/sensors/lidar_returns.hpp>
 
@@ -11,6 +12,24 @@ namespace {
 constexpr double kEchoSeparationM = 0.5;
 // A retroreflector sends back this many times what a white diffuse target would.
 constexpr double kRetroGain = 10.0;
+
+// std::round for x >= 0 without a libm call (the baseline x86-64 ISA has no round instruction);
+// intensities are 0..255.
+double round_non_negative(double x) { return double(static_cast<std::int64_t>(x + 0.5)); }
+
+double power_of(const SubHit& h, const MaterialInfo& m) {
+  const double rho = m.retroreflective ? kRetroGain * m.reflectivity : m.reflectivity;
+  const double r = std::max(1e-3, double(h.range_m));
+  return rho * h.cos_incidence / (r * r);
+}
+
+double intensity_of(const SubHit& h, const MaterialInfo& m, double coverage) {
+  const double c = std::clamp(double(h.cos_incidence), 0.0, 1.0);
+  // The VLP-16 reports range-compensated reflectivity: range does not enter, incidence a little.
+  if (m.retroreflective)
+    return round_non_negative(101.0 + 154.0 * std::min(1.0, m.reflectivity * c));
+  return round_non_negative(100.0 * m.reflectivity * (0.8 + 0.2 * c) * coverage);
+}
 
 Echo make_echo(const std::vector<SubHit>& hits, size_t from, size_t to, int sub_ray_count) {
   Echo e;
@@ -32,19 +51,15 @@ Echo make_echo(const std::vector<SubHit>& hits, size_t from, size_t to, int sub_
 
 }  // namespace
 
-double return_power(const SubHit& h) {
-  const MaterialInfo& m = material_info(h.label.material);
-  const double rho = m.retroreflective ? kRetroGain * m.reflectivity : m.reflectivity;
-  const double r = std::max(1e-3, double(h.range_m));
-  return rho * h.cos_incidence / (r * r);
-}
+double return_power(const SubHit& h) { return power_of(h, material_info(h.label.material)); }
 
 double return_intensity(const SubHit& h, double coverage) {
+  return intensity_of(h, material_info(h.label.material), coverage);
+}
+
+Echo single_ray_echo(const SubHit& h) {
   const MaterialInfo& m = material_info(h.label.material);
-  const double c = std::clamp(double(h.cos_incidence), 0.0, 1.0);
-  // The VLP-16 reports range-compensated reflectivity: range does not enter, incidence a little.
-  if (m.retroreflective) return std::round(101.0 + 154.0 * std::min(1.0, m.reflectivity * c));
-  return std::round(100.0 * m.reflectivity * (0.8 + 0.2 * c) * coverage);
+  return {h.range_m, power_of(h, m), intensity_of(h, m, 1.0), h.label};
 }
 
 void select_echoes(std::vector<SubHit>& hits, int sub_ray_count, ReturnMode mode,
@@ -52,8 +67,7 @@ void select_echoes(std::vector<SubHit>& hits, int sub_ray_count, ReturnMode mode
   out.clear();
   if (hits.empty()) return;
   if (hits.size() == 1 && sub_ray_count == 1) {  // no divergence: one ray, one echo
-    const double p = return_power(hits[0]);
-    out.push_back({{hits[0].range_m, p, return_intensity(hits[0], 1.0), hits[0].label}, 0});
+    out.push_back({single_ray_echo(hits[0]), 0});
     return;
   }
   if (hits.size() > 1)

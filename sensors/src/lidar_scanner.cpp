@@ -104,7 +104,8 @@ bool make_point(ScanState& st, const detail::SelectedEcho& se, const SensorRay& 
   const double sigma = c.noise_sigma_m();
   if (sigma > 0.0) r += sigma * st.normal(st.rng);
   const double res = c.spec.range_resolution_m;
-  if (res > 0.0) r = std::round(r / res) * res;
+  // Nearest quantum (r > 0 here; the cast avoids a libm call per point, as std::round is one).
+  if (res > 0.0 && r > 0.0) r = double(static_cast<std::int64_t>(r / res + 0.5)) * res;
   if (r < c.spec.min_range_m || r > c.spec.max_range_m) return false;
   Eigen::Vector3d xyz = ray.org_s + r * ray.dir_s;
   if (c.deskew) xyz = st.T_end_world * (ray.org_w + r * ray.dir_w);
@@ -119,28 +120,43 @@ bool make_point(ScanState& st, const detail::SelectedEcho& se, const SensorRay& 
   return true;
 }
 
-// Turns the cast sub-rays of one sequence into points, beam by beam.
-void collect_points(ScanState& st, LidarFrame& frame) {
+// Turns the cast sub-rays of a block of `n_seq` sequences into points, sequence by sequence and
+// beam by beam (the order, and so every random draw, of one sequence at a time).
+void collect_points(ScanState& st, int n_seq, LidarFrame& frame) {
   const int subs = std::max(1, st.cfg.divergence_rays);
-  for (size_t b = 0; b < st.slots.size(); b += subs) {
-    st.sub_hits.clear();
-    for (int k = 0; k < subs; ++k) {
-      const CastHit& h = st.hits[b + k];
-      if (h.hit) st.sub_hits.push_back({h.range_m, h.cos_incidence, h.label});
-    }
-    if (st.sub_hits.empty()) continue;
-    detail::select_echoes(st.sub_hits, subs, st.cfg.return_mode, st.echoes);
-    for (const auto& se : st.echoes) {
-      LidarPoint p;
-      p.ring = static_cast<std::uint16_t>(st.slots[b].laser);
-      if (make_point(st, se, st.rays[b], p)) frame.points.push_back(p);
+  for (int q = 0; q < n_seq; ++q) {
+    for (size_t b = 0; b < st.slots.size(); b += subs) {
+      if (subs == 1) {  // one ray per beam: one echo in every mode, no grouping
+        const CastHit& h = st.hits[b * n_seq + q];
+        if (!h.hit) continue;
+        LidarPoint p;
+        p.ring = static_cast<std::uint16_t>(st.slots[b].laser);
+        const detail::SelectedEcho se{
+            detail::single_ray_echo({h.range_m, h.cos_incidence, h.label}), 0};
+        if (make_point(st, se, st.rays[b * n_seq + q], p)) frame.points.push_back(p);
+        continue;
+      }
+      st.sub_hits.clear();
+      for (int k = 0; k < subs; ++k) {
+        const CastHit& h = st.hits[(b + k) * n_seq + q];
+        if (h.hit) st.sub_hits.push_back({h.range_m, h.cos_incidence, h.label});
+      }
+      if (st.sub_hits.empty()) continue;
+      detail::select_echoes(st.sub_hits, subs, st.cfg.return_mode, st.echoes);
+      for (const auto& se : st.echoes) {
+        LidarPoint p;
+        p.ring = static_cast<std::uint16_t>(st.slots[b].laser);
+        if (make_point(st, se, st.rays[b * n_seq + q], p)) frame.points.push_back(p);
+      }
     }
   }
 }
 
-// Fills the rays of the sequence starting t_rel after the sweep start: sensor frame at each
-// firing, and world (the pose interpolated per firing) for Embree.
-void make_sequence_rays(ScanState& st, const SweepMotion& motion, double t_rel) {
+// Fills the rays of the sequence starting t_rel after the sweep start, q-th of a block of n_seq
+// (ray of slot i at i * n_seq + q: a packet holds one laser over consecutive sequences, rays a
+// fraction of a degree apart, far more coherent than the 30-degree fan of one firing): sensor
+// frame at each firing, and world (the pose interpolated per firing) for Embree.
+void make_sequence_rays(ScanState& st, const SweepMotion& motion, double t_rel, int q, int n_seq) {
   const LidarSpec& spec = st.cfg.spec;
   const double f = st.cfg.rotation_hz;
   const double sign = spec.clockwise ? -1.0 : 1.0;  // spin angle -> angle CCW from +x
@@ -150,11 +166,15 @@ void make_sequence_rays(ScanState& st, const SweepMotion& motion, double t_rel) 
   const double spin = 2.0 * M_PI * f * t_rel, cos_a = std::cos(spin), sin_a = std::sin(spin);
   const double alpha_seq = t_rel * f;
   const Eigen::Matrix3d R_seq = motion.rotation(alpha_seq);
+  // A firing's origin (0, 0, dz) in the world: R_seq (I + delta [axis]x) (0, 0, dz) =
+  // dz (z_seq + delta w_seq), two vectors per sequence instead of a rotation per ray.
+  const Eigen::Vector3d z_seq = R_seq.col(2);
+  const Eigen::Vector3d w_seq = R_seq * motion.axis.cross(Eigen::Vector3d::UnitZ());
   for (size_t i = 0; i < n_rays; ++i) {
     const RaySlot& s = st.slots[i];
     const double cos_t = cos_a * s.cos_b - sin_a * s.sin_b;
     const double sin_t = sign * (sin_a * s.cos_b + cos_a * s.sin_b);
-    SensorRay& r = st.rays[i];
+    SensorRay& r = st.rays[i * n_seq + q];
     r.t_rel_s = t_rel + s.dt_s;
     r.org_s = Eigen::Vector3d(0.0, 0.0, s.vertical_offset_m);
     r.dir_s = Eigen::Vector3d(s.cos_el * cos_t, s.cos_el * sin_t, s.sin_el);
@@ -163,12 +183,11 @@ void make_sequence_rays(ScanState& st, const SweepMotion& motion, double t_rel) 
     const double alpha = std::min(1.0, r.t_rel_s * f);
     if (delta == 0.0) {
       r.dir_w = R_seq * r.dir_s;
-      r.org_w = motion.position(alpha) + R_seq * r.org_s;
     } else {
       r.dir_w = R_seq * (r.dir_s + delta * motion.axis.cross(r.dir_s));
-      r.org_w = motion.position(alpha) + R_seq * (r.org_s + delta * motion.axis.cross(r.org_s));
     }
-    CastRay& c = st.cast[i];
+    r.org_w = motion.position(alpha) + s.vertical_offset_m * (z_seq + delta * w_seq);
+    CastRay& c = st.cast[i * n_seq + q];
     c.origin_world = r.org_w.cast<float>();
     c.dir_world = r.dir_w.cast<float>();
     c.max_range_m = max_cast_m;
@@ -224,18 +243,21 @@ LidarFrame LidarScanner::scan(const EmbreeScene& scene, const Pose& T_world_sens
   ScanState st{
       config_, build_slots(config_), {}, {}, {}, {}, {}, frame_rng(config_.seed, frame_index)};
   st.T_end_world = T_world_sensor_end.inverse();
-  const size_t n_rays = st.slots.size();
+  const int block = std::max(1, config_.block_sequences);
+  const size_t n_rays = st.slots.size() * size_t(block);
   st.rays.resize(n_rays);
   st.cast.resize(n_rays);
   st.hits.resize(n_rays);
   const SweepMotion motion(T_world_sensor_start, T_world_sensor_end);
   const FiringGrid grid = firing_grid(config_, t_start_s);
   frame.points.reserve(size_t(grid.end - grid.first) * spec.lasers.size());
-  for (long long n = grid.first; n < grid.end; ++n) {
-    const double t_rel = double(n) * grid.period_s - t_start_s;
-    make_sequence_rays(st, motion, t_rel);
-    cast_rays(scene, config_.ray_path, st.cast.data(), int(n_rays), st.hits.data());
-    collect_points(st, frame);
+  for (long long n0 = grid.first; n0 < grid.end; n0 += block) {
+    const int n_seq = int(std::min<long long>(block, grid.end - n0));
+    for (int q = 0; q < n_seq; ++q)
+      make_sequence_rays(st, motion, double(n0 + q) * grid.period_s - t_start_s, q, n_seq);
+    const int n_cast = int(st.slots.size()) * n_seq;
+    cast_rays(scene, config_.ray_path, st.cast.data(), n_cast, st.hits.data());
+    collect_points(st, n_seq, frame);
   }
   return frame;
 }

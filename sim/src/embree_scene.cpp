@@ -48,29 +48,31 @@ EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice("threads=1")) {
 
 EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
 
-EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMesh& world)
-    : device_(std::move(device)), world_materials_(world.materials) {
+EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMesh& world,
+                         EmbreeSceneOptions options)
+    : device_(std::move(device)), options_(options), world_materials_(world.materials) {
+  const RTCSceneFlags robust = options_.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE;
   top_ = rtcNewScene(device_->get());
-  // ROBUST: watertight triangle tests, so a ray through a shared edge (the diagonal of a road
-  // quad, below the sensor at every segment) cannot slip between the two triangles.
-  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);  // only a few instances change
+  rtcSetSceneFlags(top_, RTCSceneFlags(RTC_SCENE_FLAG_DYNAMIC | robust));
+  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);  // a few instances, rebuilt per frame
   if (!world.empty()) {
-    // The world is its own scene, built once at high quality and instanced with the identity:
-    // a top-level commit then rebuilds a BVH over a handful of instances, not the world.
+    // The world is its own scene, built once: a per-frame commit of top_ then rebuilds a BVH
+    // over a handful of instances, not the world.
     world_ = rtcNewScene(device_->get());
-    rtcSetSceneFlags(world_, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(world_, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(world_, robust);
+    rtcSetSceneBuildQuality(world_, options_.world_quality);
     world_geom_id_ = attach_mesh(device_->get(), world_, world);
     rtcCommitScene(world_);
-    RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(inst, world_);
-    float xfm[12];
-    to_embree(Pose::Identity(), xfm);
-    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-    rtcCommitGeometry(inst);
-    world_inst_id_ = rtcAttachGeometry(top_, inst);
-    rtcReleaseGeometry(inst);
+    if (options_.layout == SceneLayout::kCombined) {  // the world as an identity instance
+      RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
+      rtcSetGeometryInstancedScene(inst, world_);
+      float xfm[12];
+      to_embree(Pose::Identity(), xfm);
+      rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+      rtcCommitGeometry(inst);
+      world_inst_id_ = rtcAttachGeometry(top_, inst);
+      rtcReleaseGeometry(inst);
+    }
   }
   rtcCommitScene(top_);
 }
@@ -84,7 +86,7 @@ EmbreeScene::~EmbreeScene() {
 void EmbreeScene::add_actor(std::uint32_t actor_id, const TriangleMesh& mesh_vehicle) {
   if (has_actor(actor_id)) throw RuntimeError("embree: actor added twice");
   Actor a{actor_id, rtcNewScene(device_->get()), RTC_INVALID_GEOMETRY_ID, mesh_vehicle.materials};
-  rtcSetSceneFlags(a.child, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneFlags(a.child, options_.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
   if (!mesh_vehicle.empty()) attach_mesh(device_->get(), a.child, mesh_vehicle);
   rtcCommitScene(a.child);
   RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
@@ -170,7 +172,10 @@ std::optional<RayHit> EmbreeScene::cast(const Eigen::Vector3d& origin,
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(top_, &ctx, &rh);
+  if (world_handle()) rtcIntersect1(world_handle(), &ctx, &rh);
+  if (!actors_.empty() || options_.layout == SceneLayout::kCombined) {
+    rtcIntersect1(top_, &ctx, &rh);  // kSplit: only nearer than the world hit (tfar)
+  }
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   RayHit hit;
   hit.range_m = rh.ray.tfar;

@@ -4,6 +4,7 @@
 // side-by-side comparison of several run folders.
 #include <filesystem>
 #include <lb/eval/metrics.hpp>
+#include <lb/eval/point_stats.hpp>
 #include <lb/eval/report_plots.hpp>
 #include <lb/eval/results.hpp>
 #include <optional>
@@ -43,14 +44,26 @@ struct CompareRow {
   std::string run, detector;
   std::vector<std::optional<double>> values;  // in CompareTable::columns order
 };
+// Point statistics of one run folder (point_stats.json), for sim vs real (issue 13).
+struct RunPointStats {
+  std::string run;
+  std::string kind;  // "sim" (lidarbench run), "replay" (lidarbench detect) or "run"
+  PointStats stats;
+};
 struct CompareTable {
   std::vector<std::string> columns;
   std::vector<CompareRow> rows;
+  std::vector<RunPointStats> point_stats;  // runs that have a point_stats.json
 };
 
-// Reads DIR/results.json of each run; ConfigError when one is missing or malformed.
+// Reads DIR/results.json and DIR/point_stats.json of each run; a folder needs at least one of
+// them (a `detect` replay without labels has only point statistics). ConfigError when a
+// folder has neither or one is malformed.
 CompareTable compare_runs(const std::vector<std::filesystem::path>& run_dirs);
 std::string compare_text(const CompareTable& t);
-std::string compare_html(const CompareTable& t);
+// The page: metrics table, point-statistics table and, for the runs with statistics,
+// overlaid histograms (range, intensity, returns per ring; per revolution) drawn by gnuplot
+// in a temporary folder and embedded; without gnuplot the page says why figures are missing.
+std::string compare_html(const CompareTable& t, const std::string& gnuplot = "gnuplot");
 
 }  // namespace lb::eval

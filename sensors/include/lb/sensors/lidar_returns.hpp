@@ -34,6 +34,9 @@ double return_power(const SubHit& h);
 // the beam's sub-rays on the surface.
 double return_intensity(const SubHit& h, double coverage);
 
+// The echo of a beam cast as one ray (no divergence): what select_echoes reports in every mode.
+Echo single_ray_echo(const SubHit& h);
+
 // Groups a beam's sub-ray hits (any order; sorted in place) into echoes and picks the reported
 // ones for `mode`. `sub_ray_count` >= 1 is how many sub-rays the beam had (hits or not).
 void select_echoes(std::vector<SubHit>& hits, int sub_ray_count, ReturnMode mode,

@@ -28,6 +28,10 @@ struct LidarConfig {
   std::uint64_t seed = 1;   // with the frame index, seeds every random draw
   SensorMount mount = default_roof_mount();
   RayPath ray_path = RayPath::kPacket16;  // the faster path (bench/lidar_bench.cpp)
+  // Firing sequences cast together, rays laid out laser-major so a 16-wide packet is one laser
+  // over 16 consecutive firings (coherent); 1 = one packet per firing (all lasers, a 30-degree
+  // fan). Only the speed depends on it: the points are the same (tests/lidar_test.cpp).
+  int block_sequences = 16;
 
   double noise_sigma_m() const { return range_noise_sigma_m.value_or(spec.range_noise_sigma_m); }
 };

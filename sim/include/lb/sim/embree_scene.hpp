@@ -1,7 +1,14 @@
 #pragma once
 // The Embree scene: the static world committed once, each vehicle an instance whose transform
 // (two time steps: sweep start and end, for motion during a LiDAR sweep) is updated per frame
-// by committing the top-level scene only.
+// by committing a small scene of instances only.
+//
+// Layout (EmbreeSceneOptions::layout, measured in bench/lidar_bench.cpp, docs/performance.md):
+// kSplit (default) keeps the world's triangles flat in a static scene of their own and the
+// actors' motion-blurred instances in a second scene, so a ray through the world pays neither
+// an instance transform nor a motion-blur BVH; a caster intersects the world, then the actors
+// up to the world hit (cast_rays does). kCombined is the former single top-level scene (the
+// world an identity instance beside the actors): one call per ray, the baseline.
 #include <embree3/rtcore.h>
 
 #include <cstdint>
@@ -38,10 +45,21 @@ struct RayHit {
   HitLabel label;
 };
 
+enum class SceneLayout : std::uint8_t { kSplit = 0, kCombined = 1 };
+
+struct EmbreeSceneOptions {
+  SceneLayout layout = SceneLayout::kSplit;
+  // Watertight triangle tests (and conservative BVH bounds): a ray through an edge shared by two
+  // triangles (the diagonal of every road quad, straight below the sensor) cannot slip through.
+  bool robust = true;
+  RTCBuildQuality world_quality = RTC_BUILD_QUALITY_HIGH;  // the static world, built once
+};
+
 class EmbreeScene {
  public:
   // Builds and commits the static world once.
-  EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMesh& world);
+  EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMesh& world,
+              EmbreeSceneOptions options = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -61,15 +79,23 @@ class EmbreeScene {
   std::optional<RayHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir_unit,
                              double max_range_m, float time = 0.0f) const;
 
-  // Labels a hit from Embree's ids (instID[0]: the world is an identity instance of its own
-  // scene, so its hits carry world_instance_id(); RTC_INVALID_GEOMETRY_ID is also taken as
-  // the world).
+  // Labels a hit from Embree's ids. inst_id RTC_INVALID_GEOMETRY_ID (a hit in world_handle())
+  // or world_instance_id() (kCombined) is the world; otherwise instID[0] of an actor instance
+  // (in actors_handle(), which for kCombined is handle()).
   HitLabel label(unsigned geom_id, unsigned prim_id, unsigned inst_id) const;
   // Embree reports Ng of instanced geometry in the instance's object space: this rotates it
   // into the world at ray time `time` and normalises it (the world instance: identity).
   Eigen::Vector3d normal_to_world(const Eigen::Vector3d& Ng, unsigned inst_id, float time) const;
 
+  // kCombined: everything (world instance and actors); kSplit: the actors only.
   RTCScene handle() const { return top_; }
+  // kSplit: the static world's triangles (no instance), null for an empty world; kCombined: null.
+  RTCScene world_handle() const { return layout() == SceneLayout::kSplit ? world_ : nullptr; }
+  // The scene holding the actor instances (handle() in both layouts).
+  RTCScene actors_handle() const { return top_; }
+  bool has_actors() const { return !actors_.empty(); }
+  SceneLayout layout() const { return options_.layout; }
+  // kCombined: the world's instance id in handle(); kSplit: RTC_INVALID_GEOMETRY_ID.
   unsigned world_instance_id() const { return world_inst_id_; }
   bool has_actor(std::uint32_t actor_id) const;
 
@@ -86,9 +112,10 @@ class EmbreeScene {
   Actor* find(std::uint32_t actor_id);
 
   std::shared_ptr<EmbreeDevice> device_;
+  EmbreeSceneOptions options_;
   RTCScene top_ = nullptr;
   RTCScene world_ = nullptr;                          // the static world, committed once
-  unsigned world_inst_id_ = RTC_INVALID_GEOMETRY_ID;  // its instance in top_
+  unsigned world_inst_id_ = RTC_INVALID_GEOMETRY_ID;  // its instance in top_ (kCombined)
   unsigned world_geom_id_ = RTC_INVALID_GEOMETRY_ID;  // its mesh in world_
   std::vector<Material> world_materials_;
   std::vector<Actor> actors_;

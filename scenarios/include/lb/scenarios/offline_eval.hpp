@@ -1,0 +1,95 @@
+#pragma once
+// Offline evaluation (`lidarbench eval`, docs/offline_eval.md): detections that an external
+// program made from a simulated run's exported frames (run_dir/frames/NNNNNN.{pcd,bin}) are
+// scored with the same Evaluator, metrics and report as the in-process detectors.
+//
+// Inputs from the run folder: lidar_frames.json (every LiDAR frame: index, sweep times, phase;
+// ego and target names; the mount), gt.csv (exact boxes in the sensor frame per frame), and
+// gnss.csv (RTK epochs; the target's RTK position per frame via eq. 1, as the runner does).
+#include <cstdint>
+#include <filesystem>
+#include <lb/core/types.hpp>
+#include <lb/eval/metrics.hpp>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lb {
+
+// kKitti: one NNNNNN.txt per frame, KITTI label_2 line layout with the box in the LiDAR frame:
+//   type truncated occluded alpha bbox_l bbox_t bbox_r bbox_b h w l x y z yaw [score]
+//   (x y z: bottom centre of the box in the sensor frame, x forward, y left, z up [m];
+//   yaw about +z from +x [rad], "nan" = unknown; truncated .. bbox ignored; score 0..1).
+// kCsv: one file, header frame,id,x_m,y_m,z_m,length_m,width_m,height_m,yaw_rad,class,confidence
+//   (box centre in the sensor frame; empty yaw = unknown, empty confidence = 1).
+enum class DetectionsFormat { kKitti, kCsv };
+const char* to_string(DetectionsFormat f);
+std::optional<DetectionsFormat> detections_format_from_string(const std::string& s);
+
+struct ExternalDetections {
+  // Obstacles by frame index, in file order. kCsv: keyed by the frame column; kKitti (one file
+  // is one frame): everything under key 0, read_detections() re-keys by the file name.
+  std::map<std::uint64_t, std::vector<Obstacle>> by_frame;
+  std::size_t n_obstacles = 0;
+  struct Origin {
+    std::string file;
+    int line = 0;  // 1-based line of the frame's first obstacle (0: the whole file)
+  };
+  std::map<std::uint64_t, Origin> origin;  // where each frame's entries came from, for errors
+};
+
+// Parses one detections file's text. `file_label` names it in errors. Throws ConfigError
+// (file_label, 1-based line, field) on any bad line; never crashes on arbitrary bytes.
+ExternalDetections read_detections_text(const std::string& text, const std::string& file_label,
+                                        DetectionsFormat format);
+
+// Reads a file (kCsv) or a folder: kKitti NNNNNN.txt files (other extensions ignored; a .txt
+// whose name is not a number is an error), kCsv DIR/detections.csv.
+ExternalDetections read_detections(const std::filesystem::path& path, DetectionsFormat format);
+
+// ObjectClass from a lidarbench class name (small_motor ...) or a KITTI type (Car, Van ...).
+std::optional<ObjectClass> object_class_from_string(const std::string& s);
+// The KITTI type written for a class (Car, Van, Cyclist, Pedestrian, Misc).
+const char* kitti_type(ObjectClass c);
+
+// The run folder's per-frame context: what the runner gave the Evaluator, without detections.
+struct RunFrames {
+  std::string ego, target;
+  std::string frames_format;  // pcd | bin | pcap | none
+  SensorMount mount;
+  std::vector<eval::EvalFrame> frames;  // in frame order; detections empty
+  struct Sweep {
+    double t_start_s = 0.0, t_end_s = 0.0;  // simulation time [s]
+    Pose T_world_sensor_end = Pose::Identity();
+  };
+  std::vector<Sweep> sweeps;  // parallel to frames: what an exported frame file lacks
+};
+// ConfigError (file, line, field) when lidar_frames.json or gt.csv is missing or malformed,
+// or gnss.csv is malformed (a missing gnss.csv means no RTK ground truth).
+RunFrames load_run_frames(const std::filesystem::path& run_dir);
+
+struct OfflineEvalOptions {
+  std::filesystem::path run_dir;
+  std::filesystem::path detections;  // folder (kitti) or file / folder (csv)
+  std::string name = "mine";         // detector name in results.json, [A-Za-z0-9_.-]+
+  DetectionsFormat format = DetectionsFormat::kKitti;
+  std::filesystem::path out_dir;  // "" = run_dir/offline/NAME
+  eval::MetricsConfig metrics;    // the runner's defaults
+};
+
+struct OfflineEvalSummary {
+  std::size_t frames = 0;                  // frames of the run
+  std::size_t frames_with_detections = 0;  // frames with at least one obstacle
+  std::size_t obstacles = 0;
+  std::filesystem::path out_dir;
+  eval::RunMetrics metrics;
+};
+
+// Validates everything first, then writes results.json, per_frame.csv, report_data.json,
+// report.html and offline_eval.json into a temporary folder renamed to out_dir when complete
+// (nothing is left on error). out_dir must not exist, be empty, or hold an earlier offline
+// evaluation (offline_eval.json), which is replaced.
+OfflineEvalSummary run_offline_eval(const OfflineEvalOptions& options);
+
+}  // namespace lb

@@ -1,0 +1,219 @@
+// The per-frame evaluation context of a finished simulated run, rebuilt from its files
+// (docs/offline_eval.md): lidar_frames.json (frames, times, phase), gt.csv (exact boxes) and
+// gnss.csv (RTK epochs -> the target in the ego frame by eq. 1, as GnssStage does in-process).
+#include <cmath>
+#include <fstream>
+#include <lb/core/error.hpp>
+#include <lb/eval/ego_frame.hpp>
+#include <lb/eval/results.hpp>
+#include <lb/scenarios/offline_eval.hpp>
+#include <map>
+#include <sstream>
+
+namespace lb {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// One CSV line; double quotes group (gt.csv quotes names that contain a comma).
+std::vector<std::string> split_quoted(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+// A CSV file with a header: rows as fields, columns looked up by name.
+struct Csv {
+  std::string file;
+  std::map<std::string, std::size_t> col;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines;  // 1-based file line of each row
+
+  std::size_t index(const std::string& name) const {
+    const auto it = col.find(name);
+    if (it == col.end()) throw ConfigError(file, 1, name, "column missing from the header");
+    return it->second;
+  }
+  double num(std::size_t r, std::size_t c, const std::string& field) const {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(rows[r][c], &used);
+      if (used == rows[r][c].size()) return v;
+    } catch (const std::exception&) {
+    }
+    throw ConfigError(file, lines[r], field, "not a number: '" + rows[r][c] + "'");
+  }
+};
+
+Csv read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path.string(), 0, "", "cannot read");
+  Csv csv{path.string(), {}, {}, {}};
+  std::string line;
+  if (!std::getline(in, line)) throw ConfigError(csv.file, 1, "header", "empty file");
+  const std::vector<std::string> head = split_quoted(line);
+  for (std::size_t i = 0; i < head.size(); ++i) csv.col[head[i]] = i;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty() || line == "\r") continue;
+    csv.rows.push_back(split_quoted(line));
+    if (csv.rows.back().size() != head.size())
+      throw ConfigError(csv.file, n, "line",
+                        std::to_string(head.size()) + " fields expected, got " +
+                            std::to_string(csv.rows.back().size()));
+    csv.lines.push_back(n);
+  }
+  return csv;
+}
+
+const json& member(const json& j, const char* key, const std::string& file) {
+  if (!j.is_object() || !j.contains(key)) throw ConfigError(file, 0, key, "missing");
+  return j[key];
+}
+
+template <class T>
+T get(const json& j, const char* key, const std::string& file) {
+  try {
+    return member(j, key, file).get<T>();
+  } catch (const json::exception&) {
+    throw ConfigError(file, 0, key, "wrong type");
+  }
+}
+
+// A 4x4 matrix stored row-major as 16 numbers.
+Eigen::Matrix4d matrix_of(const json& j, const std::string& file) {
+  if (!j.is_array() || j.size() != 16) throw ConfigError(file, 0, "pose", "16 numbers expected");
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const json& v = j[std::size_t(r * 4 + c)];
+      if (!v.is_number()) throw ConfigError(file, 0, "pose", "not a number");
+      M(r, c) = v.get<double>();
+    }
+  return M;
+}
+
+RunFrames frames_from_index(const fs::path& file) {
+  if (!fs::exists(file))
+    throw ConfigError(
+        file.string(), 0, "",
+        "missing: not a simulated run with a LiDAR (or made before lidar_frames.json)");
+  const std::string f = file.string();
+  const json j = eval::read_json_file(file);
+  RunFrames rf;
+  rf.ego = get<std::string>(j, "ego", f);
+  rf.target = get<std::string>(j, "target", f);
+  rf.frames_format = get<std::string>(j, "frames_format", f);
+  const json& mount = member(j, "mount", f);
+  rf.mount.height_above_ground_m = get<double>(mount, "height_above_ground_m", f);
+  const auto T = get<std::vector<double>>(mount, "T_vehicle_sensor", f);
+  if (T.size() != 16) throw ConfigError(f, 0, "T_vehicle_sensor", "16 numbers expected");
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      rf.mount.T_vehicle_sensor.matrix()(r, c) = T[std::size_t(r * 4 + c)];
+  const json& frames = member(j, "frames", f);
+  if (!frames.is_array()) throw ConfigError(f, 0, "frames", "not an array");
+  for (const json& e : frames) {
+    eval::EvalFrame ef;
+    ef.frame = get<std::uint64_t>(e, "frame", f);
+    ef.t_s = get<double>(e, "t_end_s", f);
+    ef.phase = get<std::string>(e, "phase", f);
+    if (!rf.frames.empty() && ef.frame <= rf.frames.back().frame)
+      throw ConfigError(f, 0, "frames", "frame indices not increasing");
+    RunFrames::Sweep sw{get<double>(e, "t_start_s", f), ef.t_s, Pose::Identity()};
+    sw.T_world_sensor_end.matrix() = matrix_of(member(e, "T_world_sensor_end", f), f);
+    rf.frames.push_back(std::move(ef));
+    rf.sweeps.push_back(sw);
+  }
+  return rf;
+}
+
+void add_ground_truth(const fs::path& file, RunFrames& rf) {
+  if (!fs::exists(file))
+    throw ConfigError(file.string(), 0, "", "missing: run with outputs.gt: true");
+  const Csv csv = read_csv(file);
+  std::map<std::uint64_t, std::size_t> slot;
+  for (std::size_t i = 0; i < rf.frames.size(); ++i) slot[rf.frames[i].frame] = i;
+  const std::size_t c_frame = csv.index("frame"), c_id = csv.index("actor_id"),
+                    c_name = csv.index("name"), c_cls = csv.index("class"),
+                    c_x = csv.index("sensor_x_m"), c_y = csv.index("sensor_y_m"),
+                    c_z = csv.index("sensor_z_m"), c_yaw = csv.index("sensor_yaw_rad"),
+                    c_l = csv.index("length_m"), c_w = csv.index("width_m"),
+                    c_h = csv.index("height_m"), c_n = csv.index("n_points");
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const double frame = csv.num(r, c_frame, "frame");
+    const auto it = slot.find(static_cast<std::uint64_t>(frame));
+    if (frame < 0 || it == slot.end())
+      throw ConfigError(csv.file, csv.lines[r], "frame", "not a frame of lidar_frames.json");
+    eval::GtObject g;
+    g.actor_id = static_cast<std::uint32_t>(csv.num(r, c_id, "actor_id"));
+    const std::optional<ObjectClass> cls = object_class_from_string(csv.rows[r][c_cls]);
+    if (!cls) throw ConfigError(csv.file, csv.lines[r], "class", "unknown class");
+    g.cls = *cls;
+    g.box_sensor.centre = {csv.num(r, c_x, "sensor_x_m"), csv.num(r, c_y, "sensor_y_m"),
+                           csv.num(r, c_z, "sensor_z_m")};
+    g.box_sensor.yaw_rad = csv.num(r, c_yaw, "sensor_yaw_rad");
+    g.box_sensor.length_m = csv.num(r, c_l, "length_m");
+    g.box_sensor.width_m = csv.num(r, c_w, "width_m");
+    g.box_sensor.height_m = csv.num(r, c_h, "height_m");
+    g.n_points = static_cast<std::size_t>(csv.num(r, c_n, "n_points"));
+    g.is_target = csv.rows[r][c_name] == rf.target;
+    rf.frames[it->second].gt.push_back(g);
+  }
+}
+
+void add_rtk(const fs::path& file, RunFrames& rf) {
+  if (!fs::exists(file) || rf.ego == rf.target) return;  // the runner had no RTK either
+  const Csv csv = read_csv(file);
+  const std::size_t c_v = csv.index("vehicle"), c_t = csv.index("epoch_s"),
+                    c_e = csv.index("easting_m"), c_n = csv.index("northing_m"),
+                    c_h = csv.index("height_m"), c_psi = csv.index("heading_rad");
+  std::vector<GnssSample> ego, target;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const std::string& v = csv.rows[r][c_v];
+    if (v != rf.ego && v != rf.target) continue;
+    GnssSample s;
+    s.t_s = csv.num(r, c_t, "epoch_s");
+    s.position_m = {csv.num(r, c_e, "easting_m"), csv.num(r, c_n, "northing_m")};
+    s.up_m = csv.num(r, c_h, "height_m");
+    if (!csv.rows[r][c_psi].empty()) s.heading_rad = csv.num(r, c_psi, "heading_rad");
+    std::vector<GnssSample>& dst = v == rf.ego ? ego : target;
+    if (!dst.empty() && s.t_s < dst.back().t_s)
+      throw ConfigError(csv.file, csv.lines[r], "epoch_s", "epochs of " + v + " not in order");
+    dst.push_back(s);
+  }
+  for (eval::EvalFrame& ef : rf.frames) {
+    ef.rtk_target_xy = target_in_ego_frame(ego, target, ef.t_s);
+    // gnss.csv prints epoch times to 0.1 ms: a frame ending on the first or last epoch
+    // (2.9000000000000004 s against "2.9000") falls just outside the list unless its time is
+    // rounded the same way.
+    if (!ef.rtk_target_xy)
+      ef.rtk_target_xy = target_in_ego_frame(ego, target, std::round(ef.t_s * 1e4) / 1e4);
+  }
+}
+
+}  // namespace
+
+RunFrames load_run_frames(const fs::path& run_dir) {
+  if (!fs::is_directory(run_dir))
+    throw ConfigError(run_dir.string(), 0, "RUN_DIR", "no such folder");
+  RunFrames rf = frames_from_index(run_dir / "lidar_frames.json");
+  add_ground_truth(run_dir / "gt.csv", rf);
+  add_rtk(run_dir / "gnss.csv", rf);
+  return rf;
+}
+
+}  // namespace lb

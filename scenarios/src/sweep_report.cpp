@@ -1,0 +1,185 @@
+// The sweep's report.html: the grid, the table, and for each axis and metric a gnuplot PNG
+// of the metric (mean over the other axes' points) against the axis, a line per detector.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <lb/core/atomic_file.hpp>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "sweep_manifest.hpp"
+
+extern char** environ;
+
+namespace lb {
+namespace fs = std::filesystem;
+namespace {
+
+struct Figure {
+  std::string title;
+  fs::path png;
+};
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string html(const std::string& s) {
+  std::string out;
+  for (char c : s)
+    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+bool numeric(const std::vector<std::string>& values) {
+  for (const std::string& v : values) {
+    char* end = nullptr;
+    std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0') return false;
+  }
+  return true;
+}
+
+std::vector<std::string> detectors(const std::vector<SweepRow>& rows) {
+  std::set<std::string> s;
+  for (const SweepRow& r : rows) s.insert(r.detector);
+  return {s.begin(), s.end()};
+}
+
+// Metric `m` of detector `det` against axis `a`: one "position label mean" line per value.
+std::string series(const SweepManifest& man, const std::vector<SweepRow>& rows, std::size_t a,
+                   std::size_t m, const std::string& det, bool is_numeric) {
+  std::string out;
+  for (std::size_t k = 0; k < man.axes[a].values.size(); ++k) {
+    const std::string& v = man.axes[a].values[k];
+    double sum = 0;
+    std::size_t n = 0;
+    for (const SweepRow& r : rows)
+      if (r.detector == det && r.values[a] == v && r.metrics[m]) sum += *r.metrics[m], ++n;
+    if (n == 0) continue;
+    // Data columns take double quotes (a label with a space is one column).
+    std::string label = v;
+    label.erase(std::remove(label.begin(), label.end(), '"'), label.end());
+    out += (is_numeric ? v : std::to_string(k)) + " \"" + label + "\" " +
+           num(sum / static_cast<double>(n)) + "\n";
+  }
+  return out;
+}
+
+std::string figure_script(const SweepManifest& man, const std::vector<SweepRow>& rows,
+                          std::size_t a, std::size_t m, const fs::path& png) {
+  const bool is_numeric = numeric(man.axes[a].values);
+  std::ostringstream gp;
+  gp << "reset\nif (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n  set terminal pngcairo "
+        "noenhanced size 640,400 font 'Sans,10'\n} else {\n  set terminal png noenhanced size "
+        "640,400\n}\n";
+  gp << "set output "
+     << quote((png.parent_path() / ("." + png.filename().string() + ".tmp")).string())
+     << "\nset title " << quote(man.metrics[m] + " vs " + man.axes[a].path)
+     << "\nset grid\nset key outside right top\nset xlabel " << quote(man.axes[a].path)
+     << "\nset ylabel " << quote(man.metrics[m]) << "\nset offsets 0.2, 0.2, 0, 0\n";
+  const std::vector<std::string> dets = detectors(rows);
+  std::string plot;
+  for (std::size_t d = 0; d < dets.size(); ++d) {
+    const std::string name = "$s" + std::to_string(d);
+    gp << name << " << EOD\n" << series(man, rows, a, m, dets[d], is_numeric) << "EOD\n";
+    plot += std::string(plot.empty() ? "plot " : ", ") + name + " using 1:3" +
+            (is_numeric ? "" : ":xtic(2)") + " with linespoints title " + quote(dets[d]);
+  }
+  return gp.str() + plot + "\n";
+}
+
+// Runs gnuplot on the script; renames each finished PNG into place. "" or why it failed.
+std::string run_gnuplot(const fs::path& script, const std::vector<Figure>& figs) {
+  const fs::path log = script.parent_path() / "gnuplot.log";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  std::string arg0 = "gnuplot", arg1 = script.string();
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, "gnuplot", &fa, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return std::string("cannot run gnuplot: ") + std::strerror(rc);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  for (const Figure& f : figs) {
+    const fs::path tmp = f.png.parent_path() / ("." + f.png.filename().string() + ".tmp");
+    std::error_code ec;
+    if (fs::exists(tmp, ec)) fs::rename(tmp, f.png, ec);
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "gnuplot failed; see " + log.string();
+  return "";
+}
+
+std::string table_html(const SweepManifest& m, const std::vector<SweepRow>& rows) {
+  std::ostringstream h;
+  h << "<table>\n<tr><th>point</th>";
+  for (const StudyAxis& a : m.axes) h << "<th>" << html(a.path) << "</th>";
+  h << "<th>detector</th>";
+  for (const std::string& name : m.metrics) h << "<th>" << html(name) << "</th>";
+  h << "</tr>\n";
+  for (const SweepRow& r : rows) {
+    h << "<tr><td>" << r.index << "</td>";
+    for (const std::string& v : r.values) h << "<td>" << html(v) << "</td>";
+    h << "<td>" << html(r.detector) << "</td>";
+    for (const auto& v : r.metrics) h << "<td>" << (v ? num(*v) : "") << "</td>";
+    h << "</tr>\n";
+  }
+  return h.str() + "</table>\n";
+}
+
+}  // namespace
+
+fs::path write_sweep_report(const fs::path& dir, const SweepManifest& m,
+                            const std::vector<SweepRow>& rows) {
+  const fs::path plots = dir / "plots";
+  fs::create_directories(plots);
+  std::vector<Figure> figs;
+  std::string script;
+  for (std::size_t a = 0; a < m.axes.size(); ++a)
+    for (std::size_t k = 0; k < m.metrics.size() && !rows.empty(); ++k) {
+      const fs::path png = plots / ("axis" + std::to_string(a) + "_" + m.metrics[k] + ".png");
+      figs.push_back({m.metrics[k] + " vs " + m.axes[a].path, png});
+      script += figure_script(m, rows, a, k, png);
+    }
+  std::string plot_error;
+  if (!figs.empty()) {
+    write_file_atomic(plots / "sweep.gp", script);
+    plot_error = run_gnuplot(plots / "sweep.gp", figs);
+  }
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sweep " << html(m.name)
+    << "</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
+       "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}</style></head><body>\n"
+    << "<h1>Sweep " << html(m.name) << "</h1>\n<p>" << m.points << " points";
+  for (const StudyAxis& a : m.axes) h << "; " << html(a.path) << " (" << a.values.size() << ")";
+  h << ". Table: <a href=\"sweep.csv\">sweep.csv</a>; each point's run folder: points/NNNN/"
+       ".</p>\n";
+  if (!plot_error.empty()) h << "<p><b>No figures:</b> " << html(plot_error) << "</p>\n";
+  for (const Figure& f : figs)
+    if (fs::exists(f.png))
+      h << "<figure><img src=\"plots/" << html(f.png.filename().string()) << "\"><figcaption>"
+        << html(f.title) << " (mean over the other axes)</figcaption></figure>\n";
+  h << "<h2>Table</h2>\n" << table_html(m, rows) << "</body></html>\n";
+  write_file_atomic(dir / "report.html", h.str());
+  return dir / "report.html";
+}
+
+}  // namespace lb

@@ -1,0 +1,251 @@
+// Running a sweep's points: one `run` process each (fork/exec, its own process group), into
+// points/NNNN.tmp/, renamed to points/NNNN/ when its results are there (a killed sweep leaves
+// only .tmp folders, which a rerun redoes).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <lb/core/atomic_file.hpp>
+#include <lb/eval/results.hpp>
+#include <lb/scenarios/run_folder.hpp>
+#include <lb/scenarios/sweep.hpp>
+#include <lb/scenarios/yaml_fields.hpp>
+#include <thread>
+
+#include "sweep_manifest.hpp"
+
+namespace lb {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop = true; }
+
+struct Child {
+  std::size_t slot = 0;  // in the report
+  pid_t pid = -1;
+  Clock::time_point start;
+};
+
+fs::path point_dir(const fs::path& dir, std::size_t i, const char* suffix = "") {
+  return dir / (sweep_point_folder(i) + suffix);
+}
+
+// The point's scenario and point.json in a fresh points/NNNN.tmp/.
+fs::path prepare_point(const Study& s, const fs::path& dir, std::size_t i) {
+  const fs::path tmp = point_dir(dir, i, ".tmp");
+  fs::remove_all(tmp);
+  fs::remove_all(point_dir(dir, i, ".failed"));
+  fs::remove_all(point_dir(dir, i));  // incomplete (else the point was skipped)
+  fs::create_directories(tmp);
+  const std::string yaml = study_point_scenario(s, i);
+  write_file_atomic(tmp / "scenario.yaml", yaml);
+  const YAML::Node doc = YAML::Load(yaml);
+  const YAML::Node& t = doc["target"];
+  write_file_atomic(tmp / kSweepPointJson,
+                    point_json(s, i, t && t.IsScalar() ? t.Scalar() : "van").dump(2) + "\n");
+  return tmp;
+}
+
+pid_t spawn(const std::string& exe, const fs::path& folder) {
+  const std::string log = (folder / "sweep.log").string();
+  std::vector<std::string> args = {exe,     "run",           (folder / "scenario.yaml").string(),
+                                   "--out", folder.string(), "--quiet"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw RuntimeError("sweep: cannot fork: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    // Child: its own process group (a timeout kills it and what it started); output to the
+    // point's log. Only async-signal-safe calls from here on.
+    setpgid(0, 0);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  return pid;
+}
+
+int decode_status(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+bool folder_complete(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_regular_file(folder / eval::kResultsJson, ec)) return false;
+  const nlohmann::json info = read_run_info(folder);
+  return info.is_object() && info.value("status", "") == "complete";
+}
+
+// The ended point: renamed into place when complete, to NNNN.failed otherwise.
+void settle(SweepPointResult& r, const fs::path& dir, bool timed_out) {
+  const fs::path tmp = point_dir(dir, r.index, ".tmp");
+  if (r.exit_code == 0 && !timed_out && folder_complete(tmp)) {
+    fs::rename(tmp, point_dir(dir, r.index));
+    r.ok = true;
+    return;
+  }
+  if (timed_out)
+    r.failure = "timed out after " + std::to_string(static_cast<int>(r.wall_s)) + " s";
+  else if (r.exit_code != 0)
+    r.failure = "exit code " + std::to_string(r.exit_code);
+  else
+    r.failure = "no complete results";
+  const fs::path failed = point_dir(dir, r.index, ".failed");
+  fs::rename(tmp, failed);
+  r.failure += "; see " + (failed / "sweep.log").string();
+}
+
+void print_done(const Study& s, const SweepPointResult& r, std::size_t done, std::size_t total) {
+  std::string values;
+  const auto v = study_point_values(s, r.index);
+  for (std::size_t i = 0; i < v.size(); ++i) values += " " + s.axes[i].path + "=" + v[i];
+  std::printf("[%zu/%zu] point %04zu %s (%.1f s)%s%s%s\n", done, total, r.index,
+              r.skipped ? "skipped (complete)"
+              : r.ok    ? "ok"
+                        : "FAILED",
+              r.wall_s, values.c_str(), r.failure.empty() ? "" : ": ", r.failure.c_str());
+  std::fflush(stdout);
+}
+
+void stop_all(std::vector<Child>& running) {
+  for (const Child& c : running) kill(-c.pid, SIGTERM);
+  for (const Child& c : running) waitpid(c.pid, nullptr, 0);
+  running.clear();
+}
+
+// Polls the children; settles those that ended (a timed-out one is killed first).
+void reap(std::vector<Child>& running, SweepReport& rep, const Study& s, const SweepOptions& opt,
+          std::size_t& done) {
+  for (auto it = running.begin(); it != running.end();) {
+    SweepPointResult& r = rep.points[it->slot];
+    int status = 0;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
+    pid_t got = waitpid(it->pid, &status, WNOHANG);
+    bool timed_out = false;
+    if (got == 0 && opt.timeout_s > 0 && elapsed > opt.timeout_s) {
+      kill(-it->pid, SIGKILL);
+      got = waitpid(it->pid, &status, 0);
+      timed_out = true;
+    }
+    if (got == 0) {
+      ++it;
+      continue;
+    }
+    r.exit_code = got > 0 ? decode_status(status) : -1;
+    r.wall_s = elapsed;
+    settle(r, opt.out_dir, timed_out);
+    if (opt.progress) print_done(s, r, ++done, rep.points.size());
+    it = running.erase(it);
+  }
+}
+
+void run_points(const Study& s, const SweepOptions& opt, SweepReport& rep, std::size_t& done) {
+  g_stop = false;
+  struct sigaction sa {
+  }, old_int{}, old_term{};
+  sa.sa_handler = on_stop_signal;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  std::vector<Child> running;
+  const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
+  std::size_t next = 0;
+  while (!g_stop && (next < rep.points.size() || !running.empty())) {
+    for (; next < rep.points.size() && running.size() < jobs; ++next) {
+      if (rep.points[next].skipped) continue;
+      const fs::path folder = prepare_point(s, opt.out_dir, rep.points[next].index);
+      running.push_back(Child{next, spawn(opt.exe, folder), Clock::now()});
+    }
+    reap(running, rep, s, opt, done);
+    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stop_all(running);  // interrupted: the .tmp folders are redone by the next run
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  if (g_stop) throw RuntimeError("sweep: interrupted; rerun the same command to resume");
+}
+
+}  // namespace
+
+std::string sweep_point_folder(std::size_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "points/%04zu", index);
+  return buf;
+}
+
+bool sweep_point_complete(const fs::path& dir, std::size_t index) {
+  return folder_complete(point_dir(dir, index));
+}
+
+SweepShard parse_sweep_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  std::size_t k = 0, n = 0;
+  bool ok = slash != std::string::npos && slash > 0 && slash + 1 < text.size() &&
+            text.find_first_not_of("0123456789/") == std::string::npos &&
+            text.find('/', slash + 1) == std::string::npos;
+  if (ok) {
+    k = std::stoul(text.substr(0, slash));
+    n = std::stoul(text.substr(slash + 1));
+    ok = n > 0 && k < n;
+  }
+  if (!ok)
+    throw ConfigError("lidarbench sweep", 0, "--shard",
+                      "'" + text + "' is not K/N with 0 <= K < N");
+  return {k, n};
+}
+
+std::vector<std::size_t> sweep_selected_points(std::size_t count, const SweepOptions& opt) {
+  std::vector<std::size_t> out;
+  if (opt.point) {
+    if (*opt.point >= count)
+      throw ConfigError("lidarbench sweep", 0, "--point",
+                        std::to_string(*opt.point) + " is not below the study's " +
+                            std::to_string(count) + " points");
+    return {*opt.point};
+  }
+  for (std::size_t i = 0; i < count; ++i)
+    if (!opt.shard || i % opt.shard->n == opt.shard->k) out.push_back(i);
+  return out;
+}
+
+SweepReport run_sweep(const Study& s, const SweepOptions& opt) {
+  const std::vector<std::size_t> selected = sweep_selected_points(s.point_count(), opt);
+  fs::create_directories(opt.out_dir / "points");
+  write_sweep_manifest(opt.out_dir, s);
+  SweepReport rep;
+  std::size_t done = 0;
+  for (std::size_t i : selected) {
+    SweepPointResult r;
+    r.index = i;
+    r.skipped = r.ok = sweep_point_complete(opt.out_dir, i);
+    rep.points.push_back(r);
+    if (r.skipped && opt.progress) print_done(s, r, ++done, selected.size());
+  }
+  run_points(s, opt, rep, done);
+  for (const SweepPointResult& r : rep.points) rep.failed += r.ok ? 0 : 1;
+  if (!opt.point && !opt.shard && rep.failed == 0) {
+    merge_sweep(opt.out_dir, false);
+    rep.table_written = true;
+  }
+  return rep;
+}
+
+}  // namespace lb

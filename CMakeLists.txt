@@ -38,6 +38,9 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
   add_subdirectory(examples/plugin)  # the example detector plugin, loaded by plugin_test
 endif()
+if(LB_FUZZ)
+  add_subdirectory(fuzz)  # libFuzzer targets, docs/reliability.md
+endif()
 option(LB_BUILD_BENCH "Build the Google Benchmark suites under bench/" ON)
 if(LB_BUILD_BENCH)
   add_subdirectory(bench)

@@ -8,7 +8,7 @@
 // rss_last_quarter_mib, rss_growth_pct, vmhwm_mib, flat (1/0), sim_s, frames.
 // Long (minutes): never part of `lidarbench bench`. LB_SOAK_CSV=FILE writes the samples;
 // LB_SOAK_NO_DETECTOR=1 runs without the detector (to attribute a growth).
-//   build/bin/soak_bench
+//   build/bin/soak_bench   (results and what grew: docs/reliability.md, "Soak")
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 

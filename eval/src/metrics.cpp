@@ -74,12 +74,12 @@ void accumulate_pr(GtAccum& acc, const GtView& v, const DetectorFrame& d, const 
     for (const Match& m : a.matches) {
       if (!v.care[m.gt]) continue;  // matched a don't-care actor: neither TP nor FP
       ++p.tp;
-      p.scored.emplace_back(conf[m.det], true);
+      add_scored(p.scored, conf[m.det], true);
     }
     for (int i : a.unmatched_det) {
       if (horizontal_range(det[i].centre) >= r_max) continue;
       ++p.fp;
-      p.scored.emplace_back(conf[i], false);
+      add_scored(p.scored, conf[i], false);
     }
     for (int j : a.unmatched_gt) p.fn += v.care[j] ? 1 : 0;
   }
@@ -211,6 +211,12 @@ void Evaluator::add(const EvalFrame& f) {
     FrameRow row = make_row(f, name, df, ve, oe, orr);
     rows_.push_back(std::move(row));
   }
+}
+
+std::vector<FrameRow> Evaluator::take_rows() {
+  std::vector<FrameRow> out;
+  out.swap(rows_);
+  return out;
 }
 
 RunMetrics Evaluator::metrics() const {

@@ -42,22 +42,55 @@ std::optional<double> ratio(std::size_t num, std::size_t den) {
 
 std::optional<double> average_precision(std::vector<std::pair<double, bool>> scored,
                                         std::size_t n_gt) {
-  if (n_gt == 0) return std::nullopt;
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<double> prec, rec;
-  std::size_t tp = 0, fp = 0;
-  for (const auto& s : scored) {
-    (s.second ? tp : fp)++;
-    prec.push_back(static_cast<double>(tp) / static_cast<double>(tp + fp));
-    rec.push_back(static_cast<double>(tp) / static_cast<double>(n_gt));
+  std::vector<ScoredRun> runs;
+  for (const auto& [confidence, tp] : scored) add_scored(runs, confidence, tp);
+  return average_precision_of_runs(std::move(runs), n_gt);
+}
+
+void add_scored(std::vector<ScoredRun>& runs, double confidence, bool true_positive) {
+  if (!runs.empty() && runs.back().confidence == confidence &&
+      runs.back().true_positive == true_positive && runs.back().count < UINT32_MAX) {
+    ++runs.back().count;
+    return;
   }
-  // Precision envelope: the best precision at any recall >= r.
-  for (std::size_t i = prec.size(); i-- > 1;) prec[i - 1] = std::max(prec[i - 1], prec[i]);
+  runs.push_back({confidence, true_positive, 1});
+}
+
+std::optional<double> average_precision_of_runs(std::vector<ScoredRun> runs, std::size_t n_gt) {
+  if (n_gt == 0) return std::nullopt;
+  // Stable by confidence, as the detections one by one: a run's entries stay together.
+  std::stable_sort(runs.begin(), runs.end(), [](const ScoredRun& a, const ScoredRun& b) {
+    return a.confidence > b.confidence;
+  });
+  const auto precision = [](std::size_t tp, std::size_t fp) {
+    return static_cast<double>(tp) / static_cast<double>(tp + fp);
+  };
+  // Precision envelope (the best precision at any recall >= r, all-point interpolation,
+  // PASCAL VOC 2010+). Precision falls along a false-positive run and rises along a
+  // true-positive run (monotone, also once rounded), so a run's best is at one of its ends.
+  std::vector<double> best_from(runs.size() + 1, 0.0);  // best precision from run r on
+  std::vector<std::size_t> tp_before(runs.size()), fp_before(runs.size());
+  std::size_t tp = 0, fp = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    tp_before[r] = tp;
+    fp_before[r] = fp;
+    (runs[r].true_positive ? tp : fp) += runs[r].count;
+  }
+  for (std::size_t r = runs.size(); r-- > 0;) {
+    const double end = runs[r].true_positive ? precision(tp_before[r] + runs[r].count, fp_before[r])
+                                             : precision(tp_before[r], fp_before[r] + 1);
+    best_from[r] = std::max(end, best_from[r + 1]);
+  }
+  // Only true positives raise the recall; each adds its step times the envelope there.
   double ap = 0, last_r = 0;
-  for (std::size_t i = 0; i < prec.size(); ++i) {
-    ap += (rec[i] - last_r) * prec[i];
-    last_r = rec[i];
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (!runs[r].true_positive) continue;
+    const double env = best_from[r];
+    for (std::uint32_t k = 1; k <= runs[r].count; ++k) {
+      const double rec = static_cast<double>(tp_before[r] + k) / static_cast<double>(n_gt);
+      ap += (rec - last_r) * env;
+      last_r = rec;
+    }
   }
   return ap;
 }

@@ -51,7 +51,7 @@ GtMetrics summarise(const GtAccum& a, const MetricsConfig& c) {
       p.fn = q.fn;
       p.precision = ratio(q.tp, q.tp + q.fp);
       p.recall = ratio(q.tp, q.tp + q.fn);
-      p.ap = average_precision(q.scored, q.tp + q.fn);
+      p.ap = average_precision_of_runs(q.scored, q.tp + q.fn);
     }
     m.pr.push_back(p);
   }

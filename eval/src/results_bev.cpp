@@ -111,4 +111,11 @@ void write_eval_outputs(const std::filesystem::path& run_dir, const RunMetrics& 
   write_report_data(run_dir / kReportDataJson, d);
 }
 
+void write_eval_outputs(const std::filesystem::path& run_dir, const RunMetrics& m,
+                        const ReportData& d) {
+  std::filesystem::create_directories(run_dir);
+  write_results_json(run_dir / kResultsJson, m);
+  write_report_data(run_dir / kReportDataJson, d);
+}
+
 }  // namespace lb::eval

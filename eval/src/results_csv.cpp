@@ -56,23 +56,38 @@ std::string safe(std::string s) {
   return s;
 }
 
+std::string per_frame_header() {
+  std::string out;
+  for (std::size_t i = 0; i < kNumColumns; ++i) out += (i ? "," : "") + std::string(kColumns[i]);
+  return out + "\n";
+}
+
+std::string per_frame_line(FrameRow r) {
+  std::string out = fmt(r.t_s) + "," + std::to_string(r.frame) + "," + safe(r.detector) + "," +
+                    safe(r.phase) + ",";
+  out += std::string(r.target_present ? "1" : "0") + "," + (r.matched ? "1" : "0") + "," +
+         (r.matched_rtk ? "1" : "0") + "," + (r.failed ? "1" : "0");
+  for (std::size_t i = 0; i < 13; ++i) out += "," + fmt(*opt_fields(r, i));
+  out += "," + (r.track_id ? std::to_string(*r.track_id) : std::string());
+  out += "," + std::to_string(r.n_obstacles) + "," + fmt(r.frame_ms) + "\n";
+  return out;
+}
+
 }  // namespace
 
 std::string per_frame_csv(const std::vector<FrameRow>& rows) {
-  std::string out;
-  for (std::size_t i = 0; i < kNumColumns; ++i) out += (i ? "," : "") + std::string(kColumns[i]);
-  out += "\n";
-  for (FrameRow r : rows) {
-    out += fmt(r.t_s) + "," + std::to_string(r.frame) + "," + safe(r.detector) + "," +
-           safe(r.phase) + ",";
-    out += std::string(r.target_present ? "1" : "0") + "," + (r.matched ? "1" : "0") + "," +
-           (r.matched_rtk ? "1" : "0") + "," + (r.failed ? "1" : "0");
-    for (std::size_t i = 0; i < 13; ++i) out += "," + fmt(*opt_fields(r, i));
-    out += "," + (r.track_id ? std::to_string(*r.track_id) : std::string());
-    out += "," + std::to_string(r.n_obstacles) + "," + fmt(r.frame_ms) + "\n";
-  }
+  std::string out = per_frame_header();
+  for (const FrameRow& r : rows) out += per_frame_line(r);
   return out;
 }
+
+PerFrameCsvWriter::PerFrameCsvWriter(const std::filesystem::path& file) : out_(file) {
+  out_.stream() << per_frame_header();
+}
+
+void PerFrameCsvWriter::append(const FrameRow& r) { out_.stream() << per_frame_line(r); }
+
+void PerFrameCsvWriter::commit() { out_.commit(); }
 
 void write_per_frame_csv(const std::filesystem::path& file, const std::vector<FrameRow>& rows) {
   write_file_atomic(file, per_frame_csv(rows));

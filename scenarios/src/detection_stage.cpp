@@ -47,6 +47,7 @@ DetectionStage::DetectionStage(const ScenarioConfig& cfg, const std::filesystem:
   for (size_t i = 0; i < cfg.vehicles.size(); ++i)
     if (cfg.vehicles[i].name == cfg.ego) ego_id_ = static_cast<std::uint32_t>(i + 1);
   if (cfg.outputs.gt) gt_csv_ = std::make_unique<GtCsvWriter>(dir_ / "gt.csv");
+  per_frame_ = std::make_unique<eval::PerFrameCsvWriter>(dir_ / eval::kPerFrameCsv);
   if (!cfg.detectors.empty()) std::filesystem::create_directories(dir_ / "detections");
   for (const DetectorSpec& d : cfg.detectors) {
     Entry e{d.name,
@@ -128,9 +129,12 @@ void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorSta
     record(e, frame, d);
     ef.detections[e.name] = std::move(d);
   }
+  // A checkpointed frame is used once: drop it, so a resumed long run stays flat as well.
+  if (frame.index < restored_.frames.size()) restored_.frames[frame.index].clear();
   if (checkpoint_) checkpoint_->add(frame.index, ef.detections);
   maybe_snapshot(frame, ef);
   evaluator_.add(ef);
+  for (const eval::FrameRow& r : evaluator_.take_rows()) per_frame_->append(r);
 }
 
 void DetectionStage::flush_checkpoint() {
@@ -163,8 +167,8 @@ void DetectionStage::finish(const std::string& config_text) {
   for (Entry& e : detectors_) e.jsonl->commit();
   eval::ReportOptions opt;
   opt.title = "lidarbench: " + cfg_.name;
-  eval::write_eval_outputs(dir_, evaluator_.metrics(), evaluator_.rows(),
-                           {config_text, snapshots_});
+  per_frame_->commit();
+  eval::write_eval_outputs(dir_, evaluator_.metrics(), {config_text, snapshots_});
   add_failed_indices();
   if (!cfg_.outputs.report) return;  // results.json and per_frame.csv only
   const eval::ReportResult r = eval::render_report(dir_, opt);

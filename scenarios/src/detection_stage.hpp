@@ -63,6 +63,7 @@ class DetectionStage {
   std::vector<Entry> detectors_;
   std::unique_ptr<GtCsvWriter> gt_csv_;
   eval::Evaluator evaluator_;
+  std::unique_ptr<eval::PerFrameCsvWriter> per_frame_;  // rows streamed as frames come
   std::vector<eval::BevSnapshot> snapshots_;
   std::vector<std::string> snapshot_phases_;
   std::size_t failed_frames_ = 0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
+#include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
 #include <lb/scenarios/phases.hpp>
 #include <lb/sensors/cloud_io.hpp>
@@ -41,6 +42,16 @@ LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
   }
   if (cfg.outputs.frames == FrameFormat::kPcap)
     pcap_ = std::make_unique<Vlp16PcapWriter>(frames_dir_ / "capture.pcap", cfg.lidar);
+  // 4. lidar_frames.json: the document up to its "frames" array now, the entries as they come,
+  // the rest at the end: the same bytes as dumping the whole document once.
+  const std::string doc = index_document();
+  const std::string key = "\"frames\":[],\"frames_format\"";
+  const size_t at = doc.find(key);
+  if (at == std::string::npos) throw RuntimeError("lidar_frames.json: unexpected layout");
+  const size_t open = at + std::string("\"frames\":[").size();
+  index_ = std::make_unique<AtomicOfstream>(run_dir / "lidar_frames.json");
+  index_->stream() << doc.substr(0, open);
+  index_tail_ = doc.substr(open);
 }
 
 std::vector<LidarFrame> LidarStage::poll(double t_now_s, const PoseHistory& history) {
@@ -124,16 +135,14 @@ void LidarStage::index(const LidarFrame& frame, const PoseHistory& history) {
     const std::vector<ActorState> a = history.at(frame.t_end_s);
     phase = to_string(classify_phase(track_, a[ego_index_], a[target_index_]));
   }
-  index_.push_back({{"frame", frame.index},
-                    {"t_start_s", frame.t_start_s},
-                    {"t_end_s", frame.t_end_s},
-                    {"n_points", frame.points.size()},
-                    {"phase", phase},
-                    {"T_world_sensor_end", matrix_json(frame.T_world_sensor_end)}});
+  const nlohmann::json entry = {
+      {"frame", frame.index},     {"t_start_s", frame.t_start_s},
+      {"t_end_s", frame.t_end_s}, {"n_points", frame.points.size()},
+      {"phase", phase},           {"T_world_sensor_end", matrix_json(frame.T_world_sensor_end)}};
+  index_->stream() << (frame.index > 0 ? "," : "") << entry.dump();
 }
 
-void LidarStage::finish() {
-  if (pcap_) pcap_->close();
+std::string LidarStage::index_document() const {
   const SensorMount& m = cfg_.lidar.mount;
   const nlohmann::json doc = {{"ego", cfg_.ego},
                               {"target", cfg_.target},
@@ -142,8 +151,14 @@ void LidarStage::finish() {
                               {"mount",
                                {{"height_above_ground_m", m.height_above_ground_m},
                                 {"T_vehicle_sensor", matrix_json(m.T_vehicle_sensor)}}},
-                              {"frames", index_}};
-  write_file_atomic(run_dir_ / "lidar_frames.json", doc.dump() + "\n");
+                              {"frames", nlohmann::json::array()}};
+  return doc.dump();
+}
+
+void LidarStage::finish() {
+  if (pcap_) pcap_->close();
+  index_->stream() << index_tail_ << "\n";
+  index_->commit();
   eval::write_point_stats(run_dir_ / eval::kPointStatsJson, point_stats_);
 }
 

@@ -3,6 +3,7 @@
 // on the ego, and the optional frame files (PCD, KITTI .bin or a VLP-16 pcap); the frame
 // index lidar_frames.json (offline evaluation, docs/offline_eval.md) and point_stats.json.
 #include <filesystem>
+#include <lb/core/atomic_file.hpp>
 #include <lb/eval/point_stats.hpp>
 #include <lb/scenarios/scenario.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
@@ -29,6 +30,7 @@ class LidarStage {
   LidarFrame cast(double t0_s, const PoseHistory& history);
   void write(const LidarFrame& frame);
   void index(const LidarFrame& frame, const PoseHistory& history);
+  std::string index_document() const;  // lidar_frames.json with "frames": []
 
   const ScenarioConfig& cfg_;
   const Track& track_;
@@ -41,7 +43,10 @@ class LidarStage {
   std::unique_ptr<Vlp16PcapWriter> pcap_;
   long next_sweep_ = -1;  // index k of the next sweep [k/f, (k+1)/f]
   std::uint64_t frames_ = 0;
-  nlohmann::json index_ = nlohmann::json::array();  // lidar_frames.json "frames"
+  // lidar_frames.json, its "frames" entries streamed as frames come (a long run keeps none);
+  // index_tail_ is what follows the array in the document.
+  std::unique_ptr<AtomicOfstream> index_;
+  std::string index_tail_;
   eval::PointStats point_stats_;
 };
 

@@ -1,6 +1,9 @@
 // A PCD header check before PCL reads the file: PCL 1.13's PCDReader crashes (SIGSEGV) on some
-// malformed headers (e.g. a text file without DATA) instead of returning an error.
+// malformed headers (e.g. a text file without DATA) instead of returning an error, and sizes
+// its buffer from the header's WIDTH x HEIGHT x point size before it looks at the data (a
+// 60-byte file claiming 4e9 points is a std::bad_alloc, docs/reliability.md).
 // Header layout: PCD file format v0.7 (pointclouds.org, "The PCD file format").
+#include <cstdint>
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/replay.hpp>
@@ -11,18 +14,21 @@ namespace lb {
 
 namespace {
 
+// LZF (binary_compressed) expands at most ~88x (a 264-byte back reference in 3 bytes).
+constexpr std::uint64_t kMaxCompressionRatio = 128;
+
 bool is_count(const std::string& s) {
   return !s.empty() && s.size() < 12 && s.find_first_not_of("0123456789") == std::string::npos;
 }
 
-}  // namespace
-
-void check_pcd_header(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  const std::string f = file.string();
-  if (!in) throw ConfigError(f, 0, "", "cannot read the PCD file");
+struct PcdHeader {
   std::map<std::string, std::vector<std::string>> kv;
   std::map<std::string, int> line_of;
+  std::uint64_t data_offset = 0;  // bytes before the data [B]
+};
+
+PcdHeader read_header(std::ifstream& in, const std::string& f) {
+  PcdHeader h;
   std::string line;
   for (int n = 1; n <= 100 && std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -36,10 +42,68 @@ void check_pcd_header(const std::filesystem::path& file) {
     if (!known) throw ConfigError(f, n, key, "not a PCD header line (bad PCD header)");
     std::vector<std::string> values;
     for (std::string v; ls >> v;) values.push_back(v);
-    kv[key] = values;
-    line_of[key] = n;
-    if (key == "DATA") break;
+    h.kv[key] = values;
+    h.line_of[key] = n;
+    if (key == "DATA") {
+      const auto at = in.tellg();
+      h.data_offset = at < 0 ? 0 : std::uint64_t(at);
+      break;
+    }
   }
+  return h;
+}
+
+struct PointLayout {
+  std::uint64_t bytes = 0;   // sum of SIZE x COUNT (PCL's point_step) [B]
+  std::uint64_t values = 0;  // sum of COUNT
+};
+
+PointLayout point_layout(PcdHeader& h, const std::string& f) {
+  PointLayout p;
+  const auto& sizes = h.kv["SIZE"];
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const std::string count = h.kv.count("COUNT") ? h.kv["COUNT"][i] : "1";
+    if (sizes[i] != "1" && sizes[i] != "2" && sizes[i] != "4" && sizes[i] != "8")
+      throw ConfigError(f, h.line_of["SIZE"], "SIZE", "'" + sizes[i] + "': expected 1, 2, 4 or 8");
+    if (!is_count(count) || count.size() > 6 || std::stoull(count) == 0)
+      throw ConfigError(f, h.line_of["COUNT"], "COUNT", "'" + count + "': expected 1..999999");
+    p.bytes += std::stoull(sizes[i]) * std::stoull(count);
+    p.values += std::stoull(count);
+  }
+  return p;
+}
+
+// The points the header claims must fit in the bytes after it (checked before PCL allocates).
+void check_data_size(PcdHeader& h, const std::string& f, std::uint64_t file_bytes) {
+  const std::uint64_t width = std::stoull(h.kv["WIDTH"][0]);
+  const std::uint64_t height = h.kv.count("HEIGHT") ? std::stoull(h.kv["HEIGHT"][0]) : 1;
+  const std::uint64_t points = h.kv.count("POINTS") ? std::stoull(h.kv["POINTS"][0]) : width;
+  if (width > UINT32_MAX || height > UINT32_MAX || width * height != points)
+    throw ConfigError(f, h.line_of["POINTS"], "POINTS",
+                      "WIDTH x HEIGHT is not POINTS (" + std::to_string(width) + " x " +
+                          std::to_string(height) + " vs " + std::to_string(points) + ")");
+  const std::string& data = h.kv["DATA"][0];
+  const std::uint64_t left = file_bytes > h.data_offset ? file_bytes - h.data_offset : 0;
+  const PointLayout p = point_layout(h, f);
+  // Bytes a point needs at least: binary its layout, ascii a digit and a separator per value,
+  // binary_compressed its layout / the best LZF ratio. a * b > c is tested as a > c / b (no
+  // overflow for 10^11 points of a 100-line header's fields).
+  const std::uint64_t per_point = data == "ascii" ? 2 * p.values : p.bytes;
+  const std::uint64_t room = data == "binary_compressed" ? left * kMaxCompressionRatio : left;
+  if (points > 0 && per_point > room / points)
+    throw ConfigError(f, h.line_of["POINTS"], "POINTS",
+                      std::to_string(points) + " points claimed, but the " + data +
+                          " data after the header has only " + std::to_string(left) + " bytes");
+}
+
+}  // namespace
+
+void check_pcd_header(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string f = file.string();
+  if (!in) throw ConfigError(f, 0, "", "cannot read the PCD file");
+  PcdHeader h = read_header(in, f);
+  auto& kv = h.kv;
   const auto need = [&](const char* key) -> const std::vector<std::string>& {
     const auto it = kv.find(key);
     if (it == kv.end() || it->second.empty())
@@ -50,19 +114,23 @@ void check_pcd_header(const std::filesystem::path& file) {
   for (const char* key : {"SIZE", "TYPE", "COUNT"}) {
     if (!kv.count(key) && std::string(key) == "COUNT") continue;
     if (need(key).size() != n_fields)
-      throw ConfigError(f, line_of[key], key,
+      throw ConfigError(f, h.line_of[key], key,
                         std::to_string(kv[key].size()) + " values for " + std::to_string(n_fields) +
                             " FIELDS (bad PCD header)");
   }
   for (const char* key : {"WIDTH", "HEIGHT", "POINTS"}) {
     if (!kv.count(key) && std::string(key) != "WIDTH") continue;
     if (need(key).size() != 1 || !is_count(kv[key][0]))
-      throw ConfigError(f, line_of[key], key, "not a whole number (bad PCD header)");
+      throw ConfigError(f, h.line_of[key], key, "not a whole number below 10^11 (bad PCD header)");
   }
   const std::string data = need("DATA")[0];
   if (data != "ascii" && data != "binary" && data != "binary_compressed")
-    throw ConfigError(f, line_of["DATA"], "DATA",
+    throw ConfigError(f, h.line_of["DATA"], "DATA",
                       "'" + data + "': expected ascii, binary or binary_compressed");
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(file, ec);
+  if (ec) throw ConfigError(f, 0, "", "cannot read the PCD file's size");
+  check_data_size(h, f, file_bytes);
 }
 
 }  // namespace lb

@@ -175,6 +175,8 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
       const YAML::Node params = df.node("params");
       if (params && !params.IsMap()) df.fail("params", "expected a mapping");
       for (auto it = params.begin(); params && it != params.end(); ++it) {
+        // A complex key (`? [a, b]`) would escape as YAML::BadConversion (exit 1).
+        if (!it->first.IsScalar()) df.fail("params", "keys must be plain names");
         if (!it->second.IsScalar())
           df.fail("params." + it->first.as<std::string>(), "expected a scalar");
         d.params[it->first.as<std::string>()] = it->second.as<std::string>();

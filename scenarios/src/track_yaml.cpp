@@ -6,6 +6,8 @@
 namespace lb {
 namespace {
 
+constexpr double kMaxLap_m = 100000.0;  // longest closed centreline accepted [m]
+
 std::vector<Eigen::Vector2d> read_polyline(const Fields& f) {
   const YAML::Node n = f.node("polyline");
   if (!n || n.IsNull()) f.fail("polyline", "missing");
@@ -26,6 +28,14 @@ std::vector<Eigen::Vector2d> read_polyline(const Fields& f) {
     if (i > 0 && (pts[i] - pts[i - 1]).norm() < 1e-6)
       throw ConfigError(f.file(), yaml_line(p), field, "duplicate of the previous point");
   }
+  // The closed polygon's perimeter bounds the lap: the Track tables its spline every 0.5 m, so
+  // a point at 1e300 m was a std::length_error (exit 1) and an out-of-range cast to int.
+  double perimeter_m = 0.0;
+  for (size_t i = 0; i < pts.size(); ++i)
+    perimeter_m += (pts[(i + 1) % pts.size()] - pts[i]).norm();
+  if (!(perimeter_m <= kMaxLap_m))
+    f.fail("polyline", "the closed polyline is " + std::to_string(perimeter_m / 1000.0) +
+                           " km long, more than 100 km (points are metres from the origin)");
   if ((pts.back() - pts.front()).norm() < 1e-6)
     throw ConfigError(f.file(), yaml_line(n[n.size() - 1]),
                       f.field("polyline") + "[" + std::to_string(n.size() - 1) + "]",
@@ -41,6 +51,19 @@ GeoOrigin read_origin(const Fields& parent) {
   f.check_range("utm_zone", o.utm_zone, 1, 60);
   f.finish();
   return o;
+}
+
+// Checked after everything else (the tests' error files have other faults and origin 0, 0).
+void check_utm_range(const Fields& parent, const GeoOrigin& o) {
+  const Fields f = parent.child("origin");
+  // Inside GeographicLib's UTM limits (easting 0..1000 km; northing -9100..9600 km north,
+  // 1100..19600 km south) with room for a 100 km lap around the origin; outside them the
+  // conversion threw a RuntimeError (exit 1) at run time.
+  f.check_range("easting_m", o.easting_m, 100000.0, 900000.0);
+  if (o.northern)
+    f.check_range("northing_m", o.northing_m, 0.0, 9500000.0);
+  else
+    f.check_range("northing_m", o.northing_m, 1200000.0, 10000000.0);
 }
 
 std::vector<TrackSection> read_sections(const Fields& f, double length_m) {
@@ -103,6 +126,7 @@ TrackDescription load_track_file(const std::string& path) {
   d.origin = read_origin(f);
   d.sections = read_sections(f, Track(d).length_m());
   f.finish();
+  check_utm_range(f, d.origin);
   return d;
 }
 

@@ -61,6 +61,11 @@ YAML::Node Fields::node(const std::string& key) const {
 
 void Fields::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
+    // A complex key (`? [a, b]: 1`) is no field name; as<std::string>() would throw
+    // YAML::BadConversion past every loader (exit 1; docs/reliability.md).
+    if (!it->first.IsScalar())
+      throw ConfigError(file_, yaml_line(it->first), path_.empty() ? "(top level)" : path_,
+                        "keys must be plain names");
     const std::string key = it->first.as<std::string>();
     if (!used_.count(key))
       throw ConfigError(file_, yaml_line(it->first), field(key), "unknown key");

@@ -1,11 +1,13 @@
 // The one file of sensors/ where PCL types appear: LidarFrame <-> PCD.
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/sensors/cloud_io.hpp>
+#include <limits>
 
 namespace lb {
 namespace {
@@ -50,6 +52,32 @@ double field_value(const std::uint8_t* p, std::uint8_t datatype) {
       std::memcpy(&v, p, 4);
       return v;
     }
+  }
+}
+
+// A field value as an integer type: NaN and values below 0 give 0, values above the type's
+// maximum the maximum: a plain cast of an out-of-range double (a float `ring` of 1e9) is
+// undefined behaviour, UBSan's float-cast-overflow (docs/reliability.md).
+template <class T>
+T saturate(double v) {
+  if (!(v > 0.0)) return 0;
+  if (v >= double(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+  return static_cast<T>(v);
+}
+
+// Bytes field_value() reads for a datatype.
+std::uint32_t value_bytes(std::uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::INT8:
+    case pcl::PCLPointField::UINT8:
+      return 1;
+    case pcl::PCLPointField::INT16:
+    case pcl::PCLPointField::UINT16:
+      return 2;
+    case pcl::PCLPointField::FLOAT64:
+      return 8;
+    default:
+      return 4;
   }
 }
 
@@ -120,6 +148,8 @@ LidarFrame read_pcd(const std::filesystem::path& path) {
     throw ConfigError(path.string(), 0, "", "no such point-cloud file");
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
+  // PCL prints its own error lines on stderr; the ConfigError below is the one message.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   if (reader.read(path.string(), blob) < 0)
     throw ConfigError(path.string(), 0, "", "not a readable PCD file (bad header or data)");
   const pcl::PCLPointField* fx = find_field(blob, "x");
@@ -131,8 +161,16 @@ LidarFrame read_pcd(const std::filesystem::path& path) {
   const pcl::PCLPointField* ft = find_field(blob, "time");
   const pcl::PCLPointField* fa = find_field(blob, "actor_id");
   const pcl::PCLPointField* fm = find_field(blob, "material");
-  LidarFrame frame;
   const std::size_t n = std::size_t(blob.width) * blob.height;
+  // A header such as `SIZE 2` with `TYPE F` makes PCL lay out a 2-byte field that the float
+  // read would overrun (heap-buffer-overflow found by pcd_fuzz, docs/reliability.md).
+  for (const pcl::PCLPointField* f : {fx, fy, fz, fi, fr, ft, fa, fm})
+    if (f && std::uint64_t(f->offset) + value_bytes(f->datatype) > blob.point_step)
+      throw ConfigError(path.string(), 0, "SIZE",
+                        "field '" + f->name + "' is smaller than its TYPE (bad PCD header)");
+  if (blob.data.size() < n * blob.point_step)
+    throw ConfigError(path.string(), 0, "POINTS", "fewer data bytes than points");
+  LidarFrame frame;
   frame.points.reserve(n);
   auto get = [&](const pcl::PCLPointField* f, const std::uint8_t* pt) {
     return f ? field_value(pt + f->offset, f->datatype) : 0.0;
@@ -144,10 +182,10 @@ LidarFrame read_pcd(const std::filesystem::path& path) {
     p.y = float(get(fy, pt));
     p.z = float(get(fz, pt));
     p.intensity = float(get(fi, pt));
-    p.ring = static_cast<std::uint16_t>(get(fr, pt));
+    p.ring = saturate<std::uint16_t>(get(fr, pt));
     p.time_s = float(get(ft, pt));
-    p.actor_id = static_cast<std::uint32_t>(get(fa, pt));
-    p.material = static_cast<std::uint8_t>(get(fm, pt));
+    p.actor_id = saturate<std::uint32_t>(get(fa, pt));
+    p.material = saturate<std::uint8_t>(get(fm, pt));
     frame.points.push_back(p);
   }
   return frame;

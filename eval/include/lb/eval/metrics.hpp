@@ -157,6 +157,9 @@ class Evaluator {
   void add(const EvalFrame& f);
   RunMetrics metrics() const;
   const std::vector<FrameRow>& rows() const { return rows_; }
+  // The rows added since the last call, handed over (a long run streams them to per_frame.csv
+  // with a PerFrameCsvWriter instead of keeping them all: docs/reliability.md, soak).
+  std::vector<FrameRow> take_rows();
 
   struct State;  // accumulators, defined in metrics.cpp
 

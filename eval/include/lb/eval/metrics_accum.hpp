@@ -3,6 +3,7 @@
 // lb_eval, in a header so that accumulation (metrics.cpp) and summary (metrics_summary.cpp)
 // stay in files of their own.
 #include <lb/eval/metrics.hpp>
+#include <lb/eval/metrics_stats.hpp>
 #include <map>
 #include <optional>
 #include <string>
@@ -28,7 +29,7 @@ struct TargetAccum {
 
 struct PrAccum {
   std::size_t tp = 0, fp = 0, fn = 0;
-  std::vector<std::pair<double, bool>> scored;  // (confidence, true positive)
+  std::vector<ScoredRun> scored;  // (confidence, true positive) in order, as runs
 };
 
 struct GtAccum {

@@ -2,6 +2,7 @@
 // Summary statistics used by the metrics: mean, standard deviation, percentiles, average
 // precision. Each returns std::nullopt when there is no data (null in results.json).
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -28,5 +29,18 @@ std::optional<double> ratio(std::size_t num, std::size_t den);
 // (all-point interpolation, PASCAL VOC 2010+). nullopt when n_gt == 0.
 std::optional<double> average_precision(std::vector<std::pair<double, bool>> scored,
                                         std::size_t n_gt);
+
+// The same detections kept compactly, in the order they were scored, as runs of consecutive
+// equal (confidence, outcome): the geometric detector's two confidence values turn a long
+// run's many false positives into a few runs, so a soak keeps no per-detection record.
+struct ScoredRun {
+  double confidence = 0;
+  bool true_positive = false;
+  std::uint32_t count = 0;
+};
+void add_scored(std::vector<ScoredRun>& runs, double confidence, bool true_positive);
+
+// average_precision() of the expanded detections, to the last bit (docs/reliability.md, soak).
+std::optional<double> average_precision_of_runs(std::vector<ScoredRun> runs, std::size_t n_gt);
 
 }  // namespace lb::eval

@@ -4,6 +4,7 @@
 // atomically. The report is rebuilt from these alone (lidarbench report DIR).
 #include <Eigen/Core>
 #include <filesystem>
+#include <lb/core/atomic_file.hpp>
 #include <lb/core/types.hpp>
 #include <lb/eval/metrics.hpp>
 #include <map>
@@ -36,6 +37,17 @@ nlohmann::json to_json(const RunMetrics& m);
 void write_results_json(const std::filesystem::path& file, const RunMetrics& m);
 
 std::string per_frame_csv(const std::vector<FrameRow>& rows);
+// per_frame.csv written as the rows come, so a long run keeps none in memory (the soak,
+// docs/reliability.md); the same bytes as per_frame_csv() of all the rows once committed.
+class PerFrameCsvWriter {
+ public:
+  explicit PerFrameCsvWriter(const std::filesystem::path& file);  // writes the header
+  void append(const FrameRow& r);
+  void commit();  // renames the temporary into `file`; RuntimeError on a failed write
+
+ private:
+  AtomicOfstream out_;
+};
 void write_per_frame_csv(const std::filesystem::path& file, const std::vector<FrameRow>& rows);
 // Throws ConfigError (file, line, column) on a malformed file, RuntimeError when unreadable.
 std::vector<FrameRow> read_per_frame_csv(const std::filesystem::path& file);
@@ -51,5 +63,8 @@ nlohmann::json read_json_file(const std::filesystem::path& file);
 // Writes results.json, per_frame.csv and report_data.json into run_dir.
 void write_eval_outputs(const std::filesystem::path& run_dir, const RunMetrics& m,
                         const std::vector<FrameRow>& rows, const ReportData& d);
+// results.json and report_data.json only, for a run that streamed per_frame.csv.
+void write_eval_outputs(const std::filesystem::path& run_dir, const RunMetrics& m,
+                        const ReportData& d);
 
 }  // namespace lb::eval

@@ -1,0 +1,482 @@
+// The bad-input suite (docs/reliability.md): malformed files of every kind the binary reads, each
+// run through the real `lidarbench` binary. Every case must fail at load time with exit code 2,
+// exactly one stderr line "error: FILE[:LINE][: field 'F']: why" naming the bad file, and no
+// output folder left behind. tests/cli_test.cpp has further scenario cases (not repeated here).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <lb/core/error.hpp>
+#include <lb/scenarios/replay.hpp>
+#include <lb/sensors/cloud_io.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
+
+struct Result {
+  int exit_code = -1;
+  std::string err;
+};
+
+Result run_cli(const std::string& args, const fs::path& dir) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = kBin + " " + args + " >/dev/null 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+// ---- valid inputs the cases break -----------------------------------------------------------
+
+const char* kScenario = R"(name: bad
+track: monza
+start: {section: Serraglio}
+duration_s: 2
+seed: 7
+ego: ego
+target: van
+vehicles:
+  - name: ego
+    type: quadricycle
+    behaviours:
+      - {at: {t_s: 0}, do: follow, target: van, time_gap_s: 1.5}
+  - name: van
+    type: van
+    start: {offset_m: 30}
+    gnss: {rate_hz: 10}
+sensors:
+  lidar: {model: vlp16, return_mode: strongest}
+detectors: [geometric]
+)";
+
+// A 12-point clockwise ring of radius 100 m (lap 628 m).
+const char* kTrack = R"(name: ring
+direction: clockwise
+lane_count: 2
+lane_width_m: 3.5
+verge_left_m: 1.0
+verge_right_m: 1.0
+runoff_left_m: 5.0
+runoff_right_m: 5.0
+barrier_offset_m: 2.0
+origin: {utm_zone: 32, northern: true, easting_m: 500000.0, northing_m: 5000000.0}
+sections:
+  - {name: North, s_from_m: 10, s_to_m: 209}
+polyline:
+  - [100.0, 0.0]
+  - [86.6, -50.0]
+  - [50.0, -86.6]
+  - [0.0, -100.0]
+  - [-50.0, -86.6]
+  - [-86.6, -50.0]
+  - [-100.0, 0.0]
+  - [-86.6, 50.0]
+  - [-50.0, 86.6]
+  - [0.0, 100.0]
+  - [50.0, 86.6]
+  - [86.6, 50.0]
+)";
+
+const char* kSpec = R"(name: tiny4
+elevation_deg: [-3, -1, 1, 3]
+vertical_offset_m: [0.001, 0.0, 0.0, -0.001]
+lasers_per_firing: 1
+firing_period_s: 2.304e-6
+sequence_period_s: 55.296e-6
+rotation_hz: {default: 10, min: 5, max: 20}
+clockwise: true
+min_range_m: 0.5
+max_range_m: 100.0
+range_resolution_m: 0.002
+range_noise_sigma_m: 0.015
+beam_divergence_rad: 0.003
+return_modes: [strongest, last, dual]
+)";
+
+const char* kPcdHeader =
+    "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+    "POINTS 2\n";
+const char* kPcdAscii = "DATA ascii\n1 2 3\n4 5 6\n";
+
+const char* kLabel =
+    "Car 0.00 0 -1.58 587.0 173.3 614.1 200.1 1.65 1.67 3.64 -0.65 1.71 46.70 -1.59\n";
+const char* kCalib =
+    "R0_rect: 1 0 0 0 1 0 0 0 1\nTr_velo_to_cam: 0 -1 0 0 0 0 -1 -0.08 1 0 0 -0.27\n";
+
+std::string with(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t at = s.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the valid input");
+  return s.replace(at, from.size(), to);
+}
+
+std::string le32(std::uint32_t v) {
+  std::string b(4, '\0');
+  for (int i = 0; i < 4; ++i) b[std::size_t(i)] = char(v >> (8 * i));
+  return b;
+}
+
+// A little-endian microsecond pcap header (libpcap format) with the given link type.
+std::string pcap_header(std::uint32_t link = 1) {
+  return le32(0xA1B2C3D4u) + std::string("\x02\x00\x04\x00", 4) + le32(0) + le32(0) + le32(65535) +
+         le32(link);
+}
+
+std::string pcap_record(std::uint32_t incl, std::size_t data_bytes) {
+  return le32(1700000000u) + le32(0) + le32(incl) + le32(incl) + std::string(data_bytes, '\0');
+}
+
+// Four KITTI points (16 bytes each: float x y z intensity); all bytes zero is a valid cloud.
+const std::string kBin16x4(64, '\0');
+
+struct BadCase {
+  std::string name;
+  std::string args;  // {C}: the case folder, {D}: the output folder that must not appear
+  std::vector<std::pair<std::string, std::string>> files;  // written under {C} ({C} expanded)
+  std::string named_file;  // the file the message must start with, under {C}
+  std::string expect;      // in the message: ":LINE: field 'F'" where there is one
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+BadCase scenario(const std::string& name, const std::string& text, const std::string& expect) {
+  return {
+      "scenario_" + name, "run {C}/s.yaml --out {D} --quiet", {{"s.yaml", text}}, "s.yaml", expect};
+}
+
+// The track through a scenario that names it by path (the output folder must not appear).
+BadCase track(const std::string& name, const std::string& text, const std::string& expect) {
+  const std::string s =
+      with(with(kScenario, "track: monza", "track: {C}/t.yaml"), "Serraglio", "North");
+  return {"track_" + name,
+          "run {C}/s.yaml --out {D} --quiet",
+          {{"s.yaml", s}, {"t.yaml", text}},
+          "t.yaml",
+          expect};
+}
+
+BadCase sensor(const std::string& name, const std::string& text, const std::string& expect) {
+  return {"sensor_" + name,
+          "detect {C}/c.pcd --sensor {C}/l.yaml --detector geometric --out {D}",
+          {{"c.pcd", std::string(kPcdHeader) + kPcdAscii}, {"l.yaml", text}},
+          "l.yaml",
+          expect};
+}
+
+BadCase cloud(const std::string& name, const std::string& file, const std::string& bytes,
+              const std::string& expect) {
+  return {name,
+          "detect {C}/" + file + " --detector geometric --out {D}",
+          {{file, bytes}},
+          file,
+          expect};
+}
+
+BadCase pcap_to_pcd(const std::string& name, const std::string& bytes, const std::string& expect) {
+  return {
+      "pcap_" + name, "pcap to-pcd {C}/c.pcap --out {D}", {{"c.pcap", bytes}}, "c.pcap", expect};
+}
+
+// A labelled replay: the bad file is label_2/000000.txt or calib/000000.txt.
+BadCase kitti(const std::string& name, const std::string& label, const std::string& calib,
+              const std::string& named, const std::string& expect) {
+  return {"kitti_" + name,
+          "detect {C}/000000.bin --labels {C}/label_2 --calib {C}/calib --detector geometric "
+          "--out {D}",
+          {{"000000.bin", kBin16x4}, {"label_2/000000.txt", label}, {"calib/000000.txt", calib}},
+          named,
+          expect};
+}
+
+// A study over the scenario above (base.yaml beside it); every point is validated at load.
+const char* kStudy = "name: bad\nbase: base.yaml\naxes:\n  seed: [1, 2]\n";
+
+BadCase study(const std::string& name, const std::string& text, const std::string& expect) {
+  return {"study_" + name,
+          "sweep {C}/study.yaml --out {D}",
+          {{"study.yaml", text}, {"base.yaml", kScenario}},
+          "study.yaml",
+          expect};
+}
+
+// A hand-made run folder with no frames (what `lidarbench eval` reads before the detections).
+const char* kRunFrames =
+    R"({"ego": "ego", "target": "van", "frames_format": "none", "frames": [],
+  "mount": {"height_above_ground_m": 1.5,
+            "T_vehicle_sensor": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1.5, 0, 0, 0, 1]}})";
+const char* kGtHeader =
+    "frame,actor_id,name,class,sensor_x_m,sensor_y_m,sensor_z_m,sensor_yaw_rad,length_m,"
+    "width_m,height_m,n_points\n";
+const char* kDetHeader =
+    "frame,id,x_m,y_m,z_m,length_m,width_m,height_m,yaw_rad,class,confidence\n";
+const char* kDetRow = "0,1,12.5,-0.3,-0.9,4.2,1.8,1.6,0.05,small_motor,0.9\n";
+
+BadCase detections(const std::string& name, const std::string& file, const std::string& text,
+                   const std::string& expect) {
+  const bool csv = file == "det.csv";
+  return {"detections_" + name,
+          "eval {C}/run --detections {C}/" + (csv ? file : std::string("det")) + " --format " +
+              (csv ? "csv" : "kitti") + " --out {D}",
+          {{"run/lidar_frames.json", kRunFrames}, {"run/gt.csv", kGtHeader}, {file, text}},
+          file,
+          expect};
+}
+
+std::vector<BadCase> bad_cases() {
+  const std::string pcd = kPcdHeader;
+  const std::string pcd_big =
+      with(with(pcd, "WIDTH 2", "WIDTH 4000000000"), "POINTS 2", "POINTS 4000000000");
+  return {
+      scenario("not_a_mapping", "- a\n- b\n", ":1: field '(top level)': expected a mapping"),
+      scenario("empty_file", "", "field '(top level)': expected a mapping"),
+      scenario("unknown_ego", with(kScenario, "ego: ego", "ego: nobody"),
+               ":6: field 'ego': no vehicle named 'nobody'"),
+      scenario("vehicle_unknown_key", with(kScenario, "type: van", "type: van\n    colour: red"),
+               ":15: field 'vehicles[1].colour': unknown key"),
+      scenario("unknown_behaviour", with(kScenario, "do: follow", "do: fly"),
+               ":12: field 'vehicles[0].behaviours[0].do': unknown behaviour 'fly'"),
+      scenario("negative_seed", with(kScenario, "seed: 7", "seed: -3"), ":5: field 'seed'"),
+      scenario("detectors_not_a_list", with(kScenario, "[geometric]", "5"),
+               ":19: field 'detectors': expected a list"),
+      scenario("assertion_without_bound",
+               std::string(kScenario) + "assertions:\n  - {detector: geometric, metric: recall}\n",
+               ":21: field 'assertions[0]': needs at least one of min, max, max_abs"),
+      scenario("negative_time_gap", with(kScenario, "time_gap_s: 1.5", "time_gap_s: -1"),
+               ":12: field 'vehicles[0].behaviours[0].time_gap_s': must not be negative"),
+      scenario("duplicate_vehicle", with(kScenario, "- name: van", "- name: ego"),
+               "field 'vehicles': duplicate vehicle name 'ego'"),
+      scenario("gnss_initial_state", with(kScenario, "rate_hz: 10", "initial_state: perfect"),
+               ":16: field 'vehicles[1].gnss.initial_state'"),
+      scenario("lidar_return_mode", with(kScenario, "return_mode: strongest", "return_mode: first"),
+               ":18: field 'sensors.lidar.return_mode': 'first' is not strongest, last or dual"),
+      scenario("complex_key", std::string(kScenario) + "? [a, b]\n: 1\n",
+               ":20: field '(top level)': keys must be plain names"),
+      scenario("complex_detector_param_key",
+               with(kScenario, "[geometric]", "[{name: geometric, params: {? [a]: 1}}]"),
+               ":19: field 'detectors[0].params': keys must be plain names"),
+      track("three_points",
+            std::string(kTrack).substr(0, std::string(kTrack).find("polyline:")) +
+                "polyline:\n  - [0, 0]\n  - [10, 0]\n  - [10, 10]\n",
+            ":13: field 'polyline': needs at least 4 points, has 3"),
+      track("zero_lane_width", with(kTrack, "lane_width_m: 3.5", "lane_width_m: 0"),
+            ":4: field 'lane_width_m': must be positive"),
+      track("utm_zone_61", with(kTrack, "utm_zone: 32", "utm_zone: 61"),
+            ":10: field 'origin.utm_zone': must be in [1"),
+      track("section_reversed", with(kTrack, "s_from_m: 10", "s_from_m: 300"),
+            ":12: field 'sections[0].s_to_m': must be greater than s_from_m"),
+      track("direction_mismatch",
+            with(kTrack, "direction: clockwise", "direction: counter-clockwise"),
+            ":2: field 'direction'"),
+      track("zero_lanes", with(kTrack, "lane_count: 2", "lane_count: 0"),
+            ":3: field 'lane_count': must be at least 1"),
+      track("point_not_numbers", with(kTrack, "[100.0, 0.0]", "[100.0, abc]"),
+            ":14: field 'polyline[0]': wrong type"),
+      track("point_at_1e300_m", with(kTrack, "[100.0, 0.0]", "[1e300, 0.0]"),
+            ":13: field 'polyline': the closed polyline is"),
+      track("easting_outside_utm", with(kTrack, "easting_m: 500000.0", "easting_m: 1e308"),
+            ":10: field 'origin.easting_m': must be in"),
+      track("northing_outside_utm", with(kTrack, "northing_m: 5000000.0", "northing_m: -1e9"),
+            ":10: field 'origin.northing_m': must be in"),
+      sensor("offsets_per_laser", with(kSpec, "[0.001, 0.0, 0.0, -0.001]", "[0.001, 0.0]"),
+             ":3: field 'vertical_offset_m': needs 4 values, one per laser"),
+      sensor("negative_max_range", with(kSpec, "max_range_m: 100.0", "max_range_m: -5"),
+             ":10: field 'max_range_m': must be in"),
+      sensor("rotation_min_above_max", with(kSpec, "min: 5, max: 20", "min: 25, max: 20"),
+             ":7: field 'rotation_hz.max'"),
+      sensor("unknown_key", with(kSpec, "clockwise: true", "clockwise: true\ncolour: red"),
+             ":9: field 'colour': unknown key"),
+      study("unknown_key", std::string(kStudy) + "colour: red\n",
+            ":5: field 'colour': unknown key"),
+      study("empty_axis", with(kStudy, "[1, 2]", "[]"), ":4: field 'axes.seed': empty list"),
+      study("zero_step", with(kStudy, "[1, 2]", "{from: 1, to: 2, step: 0}"), "must be positive"),
+      study("value_fails_the_scenario", with(kStudy, "seed: [1, 2]", "duration_s: [2, -1]"),
+            ":4: field 'axes.duration_s': value -1"),
+      study("missing_base", with(kStudy, "base.yaml", "nowhere.yaml"),
+            ":2: field 'base': no such file"),
+      study("name_axis", with(kStudy, "seed: [1, 2]", "name: [a, b]"),
+            "the sweep sets each point's name"),
+      detections("csv_header", "det.csv", "frame,id\n" + std::string(kDetRow),
+                 ":1: field 'header'"),
+      detections("csv_not_a_number", "det.csv", kDetHeader + with(kDetRow, "12.5", "abc"),
+                 ":2: field 'x_m': not a number"),
+      detections("csv_confidence", "det.csv", kDetHeader + with(kDetRow, ",0.9\n", ",1.5\n"),
+                 ":2: field 'confidence': must be in [0, 1]"),
+      detections("csv_unknown_class", "det.csv", kDetHeader + with(kDetRow, "small_motor", "tank"),
+                 ":2: field 'class': unknown class 'tank'"),
+      detections("kitti_too_few_fields", "det/000000.txt", "Car 0 0 0\n", ":1: field 'label'"),
+      pcap_to_pcd("shorter_than_header", pcap_header().substr(0, 10),
+                  "not a pcap file: shorter than its 24-byte header"),
+      pcap_to_pcd("bad_magic", le32(0x33221100u) + pcap_header().substr(4),
+                  "not a pcap file (magic 0x33221100)"),
+      pcap_to_pcd("pcapng", le32(0x0A0D0D0Au) + pcap_header().substr(4), "pcapng is not supported"),
+      pcap_to_pcd("record_of_2gb", pcap_header() + pcap_record(0x80000000u, 100),
+                  ": field 'record 1': record length 2147483648 bytes is absurd"),
+      pcap_to_pcd("truncated_record", pcap_header() + pcap_record(1248, 960),
+                  ": field 'record 1': truncated capture: the record needs 1248 bytes, 960"),
+      pcap_to_pcd("truncated_record_header", pcap_header() + pcap_record(0, 0).substr(0, 6),
+                  ": field 'record 1': truncated capture: the record header is cut off"),
+      cloud("pcap_not_ethernet", "c.pcap", pcap_header(101) + pcap_record(10, 10),
+            "link type 101 is not Ethernet (1)"),
+      cloud("pcd_no_data_line", "c.pcd", pcd + "1 2 3\n", ":9: field '1': not a PCD header line"),
+      cloud("pcd_sizes_for_fields", "c.pcd", with(pcd, "SIZE 4 4 4", "SIZE 4 4") + kPcdAscii,
+            ":3: field 'SIZE': 2 values for 3 FIELDS"),
+      cloud("pcd_width_not_a_number", "c.pcd", with(pcd, "WIDTH 2", "WIDTH two") + kPcdAscii,
+            ":6: field 'WIDTH': not a whole number"),
+      cloud("pcd_4e9_points_in_24_bytes", "c.pcd",
+            pcd_big + "DATA binary\n" + std::string(24, '\0'),
+            ":8: field 'POINTS': 4000000000 points claimed"),
+      cloud("pcd_more_points_than_data", "c.pcd",
+            with(with(pcd, "WIDTH 2", "WIDTH 1000"), "POINTS 2", "POINTS 1000") + "DATA binary\n" +
+                std::string(24, '\0'),
+            ":8: field 'POINTS': 1000 points claimed, but the binary data"),
+      cloud("pcd_width_height_not_points", "c.pcd", with(pcd, "POINTS 2", "POINTS 3") + kPcdAscii,
+            ":8: field 'POINTS': WIDTH x HEIGHT is not POINTS"),
+      cloud("pcd_no_xyz", "c.pcd", with(pcd, "FIELDS x y z", "FIELDS a b c") + kPcdAscii,
+            ": field 'FIELDS': no x, y and z fields"),
+      cloud("pcd_unknown_key", "c.pcd", with(pcd, "VERSION 0.7", "COLOUR red") + kPcdAscii,
+            ":1: field 'COLOUR': not a PCD header line"),
+      cloud("pcd_bad_data_kind", "c.pcd", pcd + "DATA zip\n1 2 3\n4 5 6\n",
+            ":9: field 'DATA': 'zip': expected ascii, binary or binary_compressed"),
+      cloud("pcd_bad_size", "c.pcd", with(pcd, "SIZE 4 4 4", "SIZE 4 4 3") + kPcdAscii,
+            ":3: field 'SIZE': '3': expected 1, 2, 4 or 8"),
+      cloud("bin_17_bytes", "c.bin", std::string(17, '\0'),
+            "KITTI .bin of 17 bytes: not a whole number of 16-byte points"),
+      kitti("label_too_few_fields", "Car 0.00 0 -1.58 1.65 1.67 3.64\n", kCalib,
+            "label_2/000000.txt", ":1: field 'label': 15 or 16 fields expected"),
+      kitti("label_not_a_number", with(kLabel, "46.70", "far"), kCalib, "label_2/000000.txt",
+            ":1: field 'Car': not a number: 'far'"),
+      kitti("label_zero_height", std::string(kLabel) + with(kLabel, "1.65", "0"), kCalib,
+            "label_2/000000.txt", ":2: field 'dimensions': h, w and l must be > 0"),
+      kitti("calib_without_r0", kLabel, "Tr_velo_to_cam: 0 -1 0 0 0 0 -1 -0.08 1 0 0 -0.27\n",
+            "calib/000000.txt", ": field 'R0_rect': missing"),
+      kitti("calib_eleven_numbers", kLabel, with(kCalib, " -0.27", ""), "calib/000000.txt",
+            ":2: field 'Tr_velo_to_cam': 12 numbers expected, got 11"),
+  };
+}
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, ExitsTwoWithOneLineNamingTheFileAndNoOutput) {
+  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
+  const BadCase& c = GetParam();
+  // One folder per case (ctest runs the cases in parallel).
+  const fs::path dir = fs::temp_directory_path() / ("lb_bad_input_" + c.name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto expand = [&](const std::string& s) {
+    return replace_all(replace_all(s, "{C}", dir.string()), "{D}", (dir / "out").string());
+  };
+  for (const auto& [name, content] : c.files) {
+    fs::create_directories((dir / name).parent_path());
+    std::ofstream(dir / name, std::ios::binary) << expand(content);
+  }
+  const Result r = run_cli(expand(c.args), dir);
+  const std::string named = (dir / c.named_file).string();
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("error: " + named, 0), 0u) << "must start with error: " << named << "\n"
+                                                   << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in\n"
+                                                     << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "output folder left behind";
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, BadInput, ::testing::ValuesIn(bad_cases()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(BadInput, AtLeastThirtyCases) { EXPECT_GE(bad_cases().size(), 30u); }
+
+// ---- regressions of parser fixes (docs/reliability.md), through the library ---------------
+
+fs::path write_file(const std::string& name, const std::string& bytes) {
+  const fs::path dir = fs::temp_directory_path() / "lb_bad_input_regressions";
+  fs::create_directories(dir);
+  std::ofstream(dir / name, std::ios::binary) << bytes;
+  return dir / name;
+}
+
+std::string config_error_field(const fs::path& pcd) {
+  try {
+    lb::check_pcd_header(pcd);
+  } catch (const lb::ConfigError& e) {
+    return e.field();
+  }
+  return "(accepted)";
+}
+
+// PCL sizes its buffer from the header before it reads the data: the check must refuse a
+// claim the file cannot hold, and accept the exact size.
+TEST(PcdHeaderRegression, ClaimedPointsMustFitTheData) {
+  const std::string h = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const auto cloud = [&](const std::string& n, const std::string& data, std::size_t bytes) {
+    return h + "WIDTH " + n + "\nHEIGHT 1\nPOINTS " + n + "\nDATA " + data + "\n" +
+           std::string(bytes, '\0');
+  };
+  EXPECT_EQ(config_error_field(write_file("exact.pcd", cloud("2", "binary", 24))), "(accepted)");
+  EXPECT_EQ(config_error_field(write_file("short.pcd", cloud("2", "binary", 23))), "POINTS");
+  EXPECT_EQ(config_error_field(write_file("4e9.pcd", cloud("4000000000", "binary", 24))), "POINTS");
+  EXPECT_EQ(config_error_field(write_file("4e9a.pcd", cloud("4000000000", "ascii", 24))), "POINTS");
+  EXPECT_EQ(config_error_field(write_file("1e11.pcd", cloud("99999999999", "binary", 0))),
+            "POINTS");
+  // binary_compressed: LZF cannot expand 24 bytes to 4e9 points x 12 bytes.
+  EXPECT_EQ(
+      config_error_field(write_file("4e9c.pcd", cloud("4000000000", "binary_compressed", 24))),
+      "POINTS");
+  EXPECT_EQ(config_error_field(write_file("empty.pcd", cloud("0", "binary", 0))), "(accepted)");
+}
+
+// pcd_fuzz: `SIZE 2` with `TYPE F` gave PCL a 2-byte field that the float read overran.
+TEST(PcdReadRegression, FieldSmallerThanItsTypeIsAConfigError) {
+  const fs::path p =
+      write_file("small_field.pcd",
+                 "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 2\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                 "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
+  try {
+    lb::check_pcd_header(p);
+    lb::read_pcd(p);
+    ADD_FAILURE() << "accepted";
+  } catch (const lb::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("intensity"), std::string::npos) << e.what();
+  }
+}
+
+// Integer fields stored as floats out of their type's range (a plain cast is undefined
+// behaviour): NaN and negatives read as 0, too large as the maximum.
+TEST(PcdReadRegression, OutOfRangeIntegerFieldsSaturate) {
+  const fs::path p =
+      write_file("saturate.pcd",
+                 "VERSION 0.7\nFIELDS x y z ring actor_id material\nSIZE 4 4 4 4 4 4\n"
+                 "TYPE F F F F F F\nCOUNT 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n"
+                 "1 2 3 1e9 -5 nan\n4 5 6 7 4294967296 300\n7 8 9 -1 12 -0.5\n");
+  lb::check_pcd_header(p);
+  const lb::LidarFrame f = lb::read_pcd(p);
+  ASSERT_EQ(f.points.size(), 3u);
+  EXPECT_EQ(f.points[0].ring, 65535);
+  EXPECT_EQ(f.points[0].actor_id, 0u);
+  EXPECT_EQ(f.points[0].material, 0);
+  EXPECT_EQ(f.points[1].ring, 7);
+  EXPECT_EQ(f.points[1].actor_id, 4294967295u);
+  EXPECT_EQ(f.points[1].material, 255);
+  EXPECT_EQ(f.points[2].ring, 0);
+  EXPECT_EQ(f.points[2].actor_id, 12u);
+  EXPECT_EQ(f.points[2].material, 0);
+}
+
+}  // namespace

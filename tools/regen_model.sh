@@ -5,7 +5,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 work="${1:-$root/out/fcnn_train}"
-steps="${2:-400}"
+steps="${2:-2450}"
 bin="${LIDARBENCH:-$root/build/bin/lidarbench}"
 py="${LB_PYTHON:-/usr/bin/python3}"
 mkdir -p "$work"
@@ -16,6 +16,7 @@ mkdir -p "$work"
   --save-every 25 --onnx "$root/models/fcnn_compact.onnx"
 rm -rf "$work/detect"
 "$bin" detect "$work/eval/velodyne" --out "$work/detect" --detector fcnn \
-  --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 \
+  --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 --param box=amodal --param objectness_thresh=0.65 \
+  --param confidence_thresh=0.5 \
   --labels "$work/eval/label_2" --calib "$work/eval/calib" --camera-fov 0
 echo "scores: $work/detect/results.json"

@@ -2,8 +2,9 @@
 add_library(lb_warnings INTERFACE)
 target_compile_options(lb_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
   -Wno-deprecated-declarations
-  # GCC 12 reports false positives inside nlohmann::json and Eigen at -O2/-O3.
-  -Wno-maybe-uninitialized)
+  # GCC 12 reports false positives inside nlohmann::json and Eigen at -O2/-O3 (clang has no
+  # such warning).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 # Sanitizers (docs/reliability.md): every target of the build, the tests included. UBSan does
 # not recover, so the first finding aborts the process and ctest reports the test as failed.
 option(LB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

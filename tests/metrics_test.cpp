@@ -227,7 +227,8 @@ TEST(Metrics, TrackIdSwitchesYawAndLatency) {
     d.timings = {{"cluster", 1.0 * (i + 1)}};
     ev.add(f);
   }
-  const auto& d = ev.metrics().detectors.at("tracker");
+  const lb::eval::RunMetrics run = ev.metrics();  // by value: d refers into it
+  const auto& d = run.detectors.at("tracker");
   EXPECT_EQ(d.exact.id_switches, 2u);
   EXPECT_NEAR(*d.exact.yaw_error_rad.mean, 0.1, 1e-12);
   EXPECT_DOUBLE_EQ(*d.frame_ms.median_ms, 30.0);
@@ -245,7 +246,8 @@ TEST(Metrics, FailedFrameIsAMissAndHasNoTiming) {
     d.failed = i == 3;
     ev.add(f);
   }
-  const auto& d = ev.metrics().detectors.at("geometric");
+  const lb::eval::RunMetrics run = ev.metrics();  // by value: d refers into it
+  const auto& d = run.detectors.at("geometric");
   EXPECT_EQ(d.failed_frames, 1u);
   EXPECT_DOUBLE_EQ(*d.exact.target.availability, 0.75);
   EXPECT_EQ(d.frame_ms.n, 3u);

@@ -352,7 +352,11 @@ TEST(FailingParts, CrashingPluginKillsTheRunWhichThenResumes) {
   const std::string s =
       scenario("crash", 5.0, "[geometric, " + kFaulty + ", params: {crash_at_frame: 30}}]");
   const fs::path out = kDir / "crash", ref = kDir / "crash_ref";
-  const Cli crashed = run_cli("run " + s + " --out " + out.string(), "LB_FAULTY_PLUGIN_CRASH=1");
+  // handle_segv=0: under AddressSanitizer (.ci/run stage 2) the signal must kill the process as
+  // it does in a normal build, not end in ASan's report and exit code 1.
+  const Cli crashed =
+      run_cli("run " + s + " --out " + out.string(),
+              "LB_FAULTY_PLUGIN_CRASH=1 ASAN_OPTIONS=${ASAN_OPTIONS}:handle_segv=0");
   EXPECT_EQ(crashed.exit_code, -SIGSEGV) << crashed.err;
   EXPECT_EQ(json_of(out / "run.json")["status"], "incomplete");
   EXPECT_TRUE(has_checkpoint(out));

@@ -7,6 +7,8 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(embree 3 REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentation filters search kdtree)
+# Boost.Random's ziggurat normal distribution (header only; PCL needs Boost anyway).
+find_package(Boost 1.74 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc dnn videoio imgcodecs)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)

@@ -84,7 +84,7 @@ def balanced_bce(logit, target, mask):
                   (loss * neg).sum() / neg.sum().clamp(min=1))
 
 
-def fcnn_loss(out, feat, targ):
+def fcnn_loss(out, feat, targ, offset_weight=1.0):
     nonempty = feat[:, -1]
     obj = targ[:, 0]
     m = obj  # object cells
@@ -98,18 +98,36 @@ def fcnn_loss(out, feat, targ):
     cls = targ[:, 4].long().clamp(min=0)
     ce = F.cross_entropy(out[:, 4:9], cls, reduction="none")
     l_cls = (ce * m).sum() / n
-    return l_obj + l_conf + l_off + l_head + 0.5 * l_h + l_cls
+    return l_obj + l_conf + offset_weight * l_off + l_head + 0.5 * l_h + l_cls
 
 
-def random_crop(rng, feats, targs, batch, crop):
+def mirror(x, y, axis):
+    """The BEV grid mirrored along rows (axis 1: x -> -x) or columns (axis 2: y -> -y).
+
+    The features (heights, counts, intensities, non-empty) do not change under a mirror; the
+    offset along the mirrored axis (target 1 or 2) and sin 2 theta (target 6) change sign."""
+    x = np.flip(x, axis)
+    y = np.flip(y, axis).copy()
+    y[axis] *= -1.0
+    y[6] *= -1.0
+    return x, y
+
+
+def random_crop(rng, feats, targs, batch, crop, flip=False):
     n, _, h, w = feats.shape
     idx = rng.integers(0, n, size=batch)
     xs, ys = [], []
     for i in idx:
         r = rng.integers(0, h - crop + 1)
         c = rng.integers(0, w - crop + 1)
-        xs.append(feats[i, :, r:r + crop, c:c + crop])
-        ys.append(targs[i, :, r:r + crop, c:c + crop])
+        x = feats[i, :, r:r + crop, c:c + crop]
+        y = targs[i, :, r:r + crop, c:c + crop]
+        if flip:
+            for axis in (1, 2):
+                if rng.integers(0, 2):
+                    x, y = mirror(x, y, axis)
+        xs.append(np.ascontiguousarray(x))
+        ys.append(np.ascontiguousarray(y))
     return torch.from_numpy(np.stack(xs)), torch.from_numpy(np.stack(ys))
 
 
@@ -128,6 +146,10 @@ def main():
     p.add_argument("--batch", type=int, default=4)
     p.add_argument("--crop", type=int, default=128, help="crop side [cells], multiple of 32")
     p.add_argument("--lr", type=float, default=1e-3)
+    p.add_argument("--lr-end", type=float,
+                   help="decay the rate linearly to this by --steps (default: constant --lr)")
+    p.add_argument("--flip", action="store_true", help="random row and column mirrors")
+    p.add_argument("--offset-weight", type=float, default=1.0, help="weight of the offset loss")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--checkpoint", help="resumed from when present, saved every --save-every")
@@ -158,9 +180,15 @@ def main():
         print("resumed at step", step)
     t0 = time.time()
     model.train()
+    first = step
     while step < a.steps:
-        x, y = random_crop(rng, feats, targs, a.batch, crop)
-        loss = fcnn_loss(model(x), x, y)
+        lr = a.lr
+        if a.lr_end is not None:  # linear from --lr at this run's first step to --lr-end
+            lr = a.lr + (a.lr_end - a.lr) * (step - first) / max(1, a.steps - first)
+        for g in opt.param_groups:
+            g["lr"] = lr
+        x, y = random_crop(rng, feats, targs, a.batch, crop, a.flip)
+        loss = fcnn_loss(model(x), x, y, a.offset_weight)
         opt.zero_grad()
         loss.backward()
         opt.step()

@@ -5,8 +5,10 @@
 namespace lb {
 namespace {
 
-CastHit make_hit(const EmbreeScene& scene, const CastRay& ray, float tfar, float ngx, float ngy,
-                 float ngz, unsigned geom_id, unsigned prim_id, unsigned inst_id) {
+// Ray i of the batch, its Embree result read back.
+CastHit make_hit(const EmbreeScene& scene, const RayBatch& ray, std::size_t i, float tfar,
+                 float ngx, float ngy, float ngz, unsigned geom_id, unsigned prim_id,
+                 unsigned inst_id) {
   CastHit h;
   if (geom_id == RTC_INVALID_GEOMETRY_ID) return h;
   h.hit = true;
@@ -15,11 +17,12 @@ CastHit make_hit(const EmbreeScene& scene, const CastRay& ray, float tfar, float
   // object space. |cos| = |Ng . d| / |Ng| for the unit ray direction d, in float for the world.
   if (inst_id != RTC_INVALID_GEOMETRY_ID && inst_id != scene.world_instance_id()) {
     const Eigen::Vector3d n =
-        scene.normal_to_world(Eigen::Vector3d(ngx, ngy, ngz), inst_id, ray.time);
-    h.cos_incidence = static_cast<float>(std::abs(n.dot(ray.dir_world.cast<double>())));
+        scene.normal_to_world(Eigen::Vector3d(ngx, ngy, ngz), inst_id, ray.time[i]);
+    const Eigen::Vector3d d(ray.dir_x[i], ray.dir_y[i], ray.dir_z[i]);
+    h.cos_incidence = static_cast<float>(std::abs(n.dot(d)));
   } else {
     const float len2 = ngx * ngx + ngy * ngy + ngz * ngz;
-    const float dot = ngx * ray.dir_world.x() + ngy * ray.dir_world.y() + ngz * ray.dir_world.z();
+    const float dot = ngx * ray.dir_x[i] + ngy * ray.dir_y[i] + ngz * ray.dir_z[i];
     h.cos_incidence = len2 > 0.0f ? std::min(1.0f, std::abs(dot) / std::sqrt(len2)) : 1.0f;
   }
   h.label = scene.label(geom_id, prim_id, inst_id);
@@ -40,44 +43,48 @@ void intersect16(const EmbreeScene& scene, RTCIntersectContext& ctx, const int* 
     rtcIntersect16(valid, scene.actors_handle(), &ctx, &rh);
 }
 
-void cast_single(const EmbreeScene& scene, RTCIntersectContext& ctx, const CastRay& ray,
-                 CastHit& out) {
+void cast_single(const EmbreeScene& scene, RTCIntersectContext& ctx, const RayBatch& rays,
+                 std::size_t i, CastHit& out) {
   RTCRayHit rh;
-  rh.ray.org_x = ray.origin_world.x();
-  rh.ray.org_y = ray.origin_world.y();
-  rh.ray.org_z = ray.origin_world.z();
-  rh.ray.dir_x = ray.dir_world.x();
-  rh.ray.dir_y = ray.dir_world.y();
-  rh.ray.dir_z = ray.dir_world.z();
+  rh.ray.org_x = rays.org_x[i];
+  rh.ray.org_y = rays.org_y[i];
+  rh.ray.org_z = rays.org_z[i];
+  rh.ray.dir_x = rays.dir_x[i];
+  rh.ray.dir_y = rays.dir_y[i];
+  rh.ray.dir_z = rays.dir_z[i];
   rh.ray.tnear = 0.0f;
-  rh.ray.tfar = ray.max_range_m;
-  rh.ray.time = ray.time;
+  rh.ray.tfar = rays.max_range_m[i];
+  rh.ray.time = rays.time[i];
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.id = 0;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   intersect1(scene, ctx, rh);
-  out = make_hit(scene, ray, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.hit.geomID,
+  out = make_hit(scene, rays, i, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.hit.geomID,
                  rh.hit.primID, rh.hit.instID[0]);
 }
 
-void cast_packet(const EmbreeScene& scene, RTCIntersectContext& ctx, const CastRay* rays, int n,
-                 CastHit* out) {
+// Lanes [0, n) of the packet starting at ray `first`; idle lanes are masked off.
+void cast_packet(const EmbreeScene& scene, RTCIntersectContext& ctx, const RayBatch& rays,
+                 std::size_t first, int n, CastHit* out) {
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
+  const auto lanes = [&](const std::vector<float>& from, float* to) {
+    std::copy_n(from.data() + first, n, to);
+    std::fill(to + n, to + 16, from[first]);  // a live ray's value, never traced
+  };
+  lanes(rays.org_x, rh.ray.org_x);
+  lanes(rays.org_y, rh.ray.org_y);
+  lanes(rays.org_z, rh.ray.org_z);
+  lanes(rays.dir_x, rh.ray.dir_x);
+  lanes(rays.dir_y, rh.ray.dir_y);
+  lanes(rays.dir_z, rh.ray.dir_z);
+  lanes(rays.max_range_m, rh.ray.tfar);
+  lanes(rays.time, rh.ray.time);
   for (int i = 0; i < 16; ++i) {
-    const CastRay& r = rays[std::min(i, n - 1)];  // idle lanes copy a live ray, masked off
     valid[i] = i < n ? -1 : 0;
-    rh.ray.org_x[i] = r.origin_world.x();
-    rh.ray.org_y[i] = r.origin_world.y();
-    rh.ray.org_z[i] = r.origin_world.z();
-    rh.ray.dir_x[i] = r.dir_world.x();
-    rh.ray.dir_y[i] = r.dir_world.y();
-    rh.ray.dir_z[i] = r.dir_world.z();
     rh.ray.tnear[i] = 0.0f;
-    rh.ray.tfar[i] = r.max_range_m;
-    rh.ray.time[i] = r.time;
     rh.ray.mask[i] = 0xFFFFFFFFu;
     rh.ray.id[i] = static_cast<unsigned>(i);
     rh.ray.flags[i] = 0;
@@ -86,23 +93,29 @@ void cast_packet(const EmbreeScene& scene, RTCIntersectContext& ctx, const CastR
   }
   intersect16(scene, ctx, valid, rh);
   for (int i = 0; i < n; ++i)
-    out[i] = make_hit(scene, rays[i], rh.ray.tfar[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i],
+    out[i] = make_hit(scene, rays, first + i, rh.ray.tfar[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i],
                       rh.hit.Ng_z[i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.instID[0][i]);
 }
 
 }  // namespace
 
-void cast_rays(const EmbreeScene& scene, RayPath path, const CastRay* rays, int n, CastHit* hits) {
+void RayBatch::resize(std::size_t n) {
+  for (auto* v : {&org_x, &org_y, &org_z, &dir_x, &dir_y, &dir_z, &max_range_m, &time})
+    v->resize(n);
+}
+
+void cast_rays(const EmbreeScene& scene, RayPath path, const RayBatch& rays, int n, CastHit* hits) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   if (path == RayPath::kSingle) {
-    for (int i = 0; i < n; ++i) cast_single(scene, ctx, rays[i], hits[i]);
+    for (int i = 0; i < n; ++i) cast_single(scene, ctx, rays, std::size_t(i), hits[i]);
     return;
   }
   // The scanner hands packets of one laser over consecutive firings: rays from nearly one
   // point, a fraction of a degree apart (LidarConfig::block_sequences).
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  for (int i = 0; i < n; i += 16) cast_packet(scene, ctx, rays + i, std::min(16, n - i), hits + i);
+  for (int i = 0; i < n; i += 16)
+    cast_packet(scene, ctx, rays, std::size_t(i), std::min(16, n - i), hits + i);
 }
 
 }  // namespace lb

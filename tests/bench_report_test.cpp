@@ -111,7 +111,7 @@ TEST(BenchReport, ExtractsEveryHeadlineFigureExactly) {
   const std::pair<const char*, double> expected[] = {{"lidar_mrays_per_s_per_core", 12.0},
                                                      {"lidar_single_ray_mrays_per_s_per_core", 5.0},
                                                      {"lidar_packet_vs_single_ratio", 2.4},
-                                                     {"lidar_revolution_ms", 2.5},
+                                                     {"lidar_revolution_ms", 2.4},
                                                      {"geometric_hz", 500.0},
                                                      {"geometric_lshape_hz", 400.0},
                                                      {"pcl_euclidean_baseline_hz", 25.0},
@@ -138,6 +138,7 @@ TEST(BenchReport, ExtractsEveryHeadlineFigureExactly) {
 TEST(BenchReport, TargetsAreJudged) {
   const lb::BenchFigures f = lb::extract_bench_figures(all_inputs());
   EXPECT_FALSE(*figure(f, "lidar_mrays_per_s_per_core")->met);  // 12 < 20
+  EXPECT_FALSE(*figure(f, "lidar_revolution_ms")->met);         // 2.4 ms CPU > 1.5
   EXPECT_TRUE(*figure(f, "geometric_hz")->met);                 // 500 >= 200
   EXPECT_TRUE(*figure(f, "geometric_vs_pcl_ratio")->met);       // 20 >= 5
   EXPECT_TRUE(*figure(f, "fcnn_compact_ms")->met);              // 80 <= 100

@@ -148,6 +148,8 @@ def main():
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--lr-end", type=float,
                    help="decay the rate linearly to this by --steps (default: constant --lr)")
+    p.add_argument("--decay-from", type=int, default=0,
+                   help="step where the linear decay starts at --lr (resuming keeps the schedule)")
     p.add_argument("--flip", action="store_true", help="random row and column mirrors")
     p.add_argument("--offset-weight", type=float, default=1.0, help="weight of the offset loss")
     p.add_argument("--seed", type=int, default=1)
@@ -180,11 +182,11 @@ def main():
         print("resumed at step", step)
     t0 = time.time()
     model.train()
-    first = step
     while step < a.steps:
         lr = a.lr
-        if a.lr_end is not None:  # linear from --lr at this run's first step to --lr-end
-            lr = a.lr + (a.lr_end - a.lr) * (step - first) / max(1, a.steps - first)
+        if a.lr_end is not None:  # linear from --lr at --decay-from to --lr-end at --steps
+            frac = (step - a.decay_from) / max(1, a.steps - a.decay_from)
+            lr = a.lr + (a.lr_end - a.lr) * min(1.0, max(0.0, frac))
         for g in opt.param_groups:
             g["lr"] = lr
         x, y = random_crop(rng, feats, targs, a.batch, crop, a.flip)

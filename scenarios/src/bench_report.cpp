@@ -89,6 +89,12 @@ std::optional<double> real_ms(const BenchSuite& s, const std::string& name) {
   return e->real_time_ms;
 }
 
+std::optional<double> cpu_ms(const BenchSuite& s, const std::string& name) {
+  const BenchEntry* e = find_bench(s, name);
+  if (!e || !e->error_message.empty()) return std::nullopt;
+  return e->cpu_time_ms;
+}
+
 std::optional<double> scaled(std::optional<double> v, double k) {
   return v ? std::optional<double>(*v * k) : std::nullopt;
 }
@@ -128,9 +134,11 @@ void lidar_figures(const BenchSuite& s, FigureSink& k) {
         single_mrays);
   k.add(v, fig("lidar_packet_vs_single_ratio", "x", "packets / single rays"),
         ratio(mrays, single_mrays));
-  const auto rev = real_ms(s, packet);
+  // Issue 4's figure: one 10 Hz VLP-16 revolution in under 1.5 ms on one core (CPU time of the
+  // pinned single-core benchmark, so other load on the machine does not inflate it).
+  const auto rev = cpu_ms(s, packet);
   k.add(v,
-        target(fig("lidar_revolution_ms", "ms", "one 10 Hz revolution, motion interp."), 100.0,
+        target(fig("lidar_revolution_ms", "ms", "one 10 Hz revolution, motion interp., CPU"), 1.5,
                true, rev),
         rev);
 }

@@ -19,6 +19,7 @@
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <random>
+#include <sstream>
 
 #include "test_util.hpp"
 
@@ -317,6 +318,45 @@ TEST_F(OfflineEval, BadInputIsAConfigErrorAndLeavesNoFolder) {
   o.run_dir = kDir / "no_such_run";
   EXPECT_THROW(lb::run_offline_eval(o), lb::ConfigError);
   EXPECT_FALSE(fs::exists(kDir / "bad_out"));
+}
+
+// gt.csv counts (frame, actor id, points) out of range or fractional are refused by name, before
+// any cast to an integer type (undefined behaviour on such values).
+TEST_F(OfflineEval, CorruptGroundTruthCountsNameTheField) {
+  for (const auto& [field, value] : {std::pair<std::string, std::string>{"actor_id", "-5"},
+                                     {"n_points", "1e30"},
+                                     {"frame", "2.5"}}) {
+    const fs::path dir = kDir / "gt_bad";
+    fs::remove_all(dir);
+    fs::copy(kDir / "run", dir, fs::copy_options::recursive);
+    std::ifstream in(dir / "gt.csv");
+    std::string head, row, rest, line;
+    std::getline(in, head);
+    std::getline(in, row);
+    while (std::getline(in, line)) rest += line + "\n";
+    in.close();
+    const auto split = [](const std::string& l) {
+      std::vector<std::string> v;
+      std::stringstream ss(l);
+      for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+      return v;
+    };
+    const std::vector<std::string> names = split(head);
+    std::vector<std::string> cells = split(row);
+    const auto col = std::find(names.begin(), names.end(), field) - names.begin();
+    ASSERT_LT(std::size_t(col), cells.size()) << field;
+    cells[std::size_t(col)] = value;
+    std::string joined;
+    for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+    std::ofstream(dir / "gt.csv") << head << "\n" << joined << "\n" << rest;
+    try {
+      lb::load_run_frames(dir);
+      ADD_FAILURE() << "accepted " << field << " = " << value;
+    } catch (const lb::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("gt.csv:2: field '" + field + "'"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST_F(OfflineEval, CliExitsTwoWithOneLine) {

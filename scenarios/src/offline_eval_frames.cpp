@@ -57,6 +57,16 @@ struct Csv {
     }
     throw ConfigError(file, lines[r], field, "not a number: '" + rows[r][c] + "'");
   }
+  // A whole number in [0, max], checked before any cast (a corrupt file must not reach one).
+  std::uint64_t count(std::size_t r, std::size_t c, const std::string& field,
+                      double max = 4294967295.0) const {
+    const double v = num(r, c, field);
+    if (!(v >= 0.0 && v <= max) || v != std::floor(v))
+      throw ConfigError(file, lines[r], field,
+                        "not a whole number in 0.." + std::to_string(std::uint64_t(max)) + ": '" +
+                            rows[r][c] + "'");
+    return static_cast<std::uint64_t>(v);
+  }
 };
 
 Csv read_csv(const fs::path& path) {
@@ -154,12 +164,11 @@ void add_ground_truth(const fs::path& file, RunFrames& rf) {
                     c_l = csv.index("length_m"), c_w = csv.index("width_m"),
                     c_h = csv.index("height_m"), c_n = csv.index("n_points");
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
-    const double frame = csv.num(r, c_frame, "frame");
-    const auto it = slot.find(static_cast<std::uint64_t>(frame));
-    if (frame < 0 || it == slot.end())
+    const auto it = slot.find(csv.count(r, c_frame, "frame", 9007199254740992.0));
+    if (it == slot.end())
       throw ConfigError(csv.file, csv.lines[r], "frame", "not a frame of lidar_frames.json");
     eval::GtObject g;
-    g.actor_id = static_cast<std::uint32_t>(csv.num(r, c_id, "actor_id"));
+    g.actor_id = static_cast<std::uint32_t>(csv.count(r, c_id, "actor_id"));
     const std::optional<ObjectClass> cls = object_class_from_string(csv.rows[r][c_cls]);
     if (!cls) throw ConfigError(csv.file, csv.lines[r], "class", "unknown class");
     g.cls = *cls;
@@ -169,7 +178,7 @@ void add_ground_truth(const fs::path& file, RunFrames& rf) {
     g.box_sensor.length_m = csv.num(r, c_l, "length_m");
     g.box_sensor.width_m = csv.num(r, c_w, "width_m");
     g.box_sensor.height_m = csv.num(r, c_h, "height_m");
-    g.n_points = static_cast<std::size_t>(csv.num(r, c_n, "n_points"));
+    g.n_points = static_cast<std::size_t>(csv.count(r, c_n, "n_points"));
     g.is_target = csv.rows[r][c_name] == rf.target;
     rf.frames[it->second].gt.push_back(g);
   }

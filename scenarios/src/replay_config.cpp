@@ -15,12 +15,12 @@ void read_replay_config(const std::string& file, ReplayOptions& out) {
     if (d.has("params")) {
       const YAML::Node p = d.node("params");
       if (!p.IsMap()) d.fail("params", "must be a map of key: value");
+      const Fields pf(p, file, d.field("params"));
       for (const auto& kv : p) {
-        const std::string key = kv.first.as<std::string>();
-        if (!kv.second.IsScalar()) {
-          const Fields pf(p, file, d.field("params"));
-          pf.fail(key, "must be a scalar");
-        }
+        // A complex key ({a: 1}: x) has no string form: a config error, not a YAML exception.
+        if (!kv.first.IsScalar()) pf.fail("", "keys must be plain names");
+        const std::string key = kv.first.Scalar();
+        if (!kv.second.IsScalar()) pf.fail(key, "must be a scalar");
         out.params[key] = kv.second.Scalar();
       }
     }

@@ -1,0 +1,17 @@
+# Held-out vehicle evaluation set to 70 m (docs/models.md): val sections only, a seed no training split
+# uses, vehicle kinds only, so `lidarbench detect --labels` scores vehicles.
+track: monza
+splits:
+  - {name: val, scenes: 40, seed: 307, sections: ["Ascari", "Roggia", "Lesmo 2"]}
+scene:
+  kinds: [van, car, truck, quadricycle]
+  min_actors: 2
+  max_actors: 6
+  max_ahead_m: 65.0
+  max_behind_m: 65.0
+lidar:
+  model: vlp16
+  seed: 33
+grid:
+  cells: 448
+  range_m: 70.0

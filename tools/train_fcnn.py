@@ -150,6 +150,8 @@ def main():
                    help="decay the rate linearly to this by --steps (default: constant --lr)")
     p.add_argument("--decay-from", type=int, default=0,
                    help="step where the linear decay starts at --lr (resuming keeps the schedule)")
+    p.add_argument("--stop-at", type=int,
+                   help="stop (checkpoint, export) at this step; the schedule still ends at --steps")
     p.add_argument("--flip", action="store_true", help="random row and column mirrors")
     p.add_argument("--offset-weight", type=float, default=1.0, help="weight of the offset loss")
     p.add_argument("--seed", type=int, default=1)
@@ -182,7 +184,8 @@ def main():
         print("resumed at step", step)
     t0 = time.time()
     model.train()
-    while step < a.steps:
+    end = a.steps if a.stop_at is None else min(a.steps, a.stop_at)
+    while step < end:
         lr = a.lr
         if a.lr_end is not None:  # linear from --lr at --decay-from to --lr-end at --steps
             frac = (step - a.decay_from) / max(1, a.steps - a.decay_from)
@@ -195,9 +198,9 @@ def main():
         loss.backward()
         opt.step()
         step += 1
-        if step % 20 == 0 or step == a.steps:
+        if step % 20 == 0 or step == end:
             print("step %d loss %.4f (%.0f s)" % (step, loss.item(), time.time() - t0), flush=True)
-        if a.checkpoint and (step % a.save_every == 0 or step == a.steps):
+        if a.checkpoint and (step % a.save_every == 0 or step == end):
             tmp = a.checkpoint + ".tmp"
             torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "step": step,
                         "rng": rng.bit_generator.state, "torch_rng": torch.get_rng_state()}, tmp)

@@ -1,14 +1,9 @@
 // Scenario CI: a pool of `run` processes (fork/exec), then assertions and a JUnit report.
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
@@ -18,6 +13,8 @@
 #include <map>
 #include <sstream>
 #include <thread>
+
+#include "child_process.hpp"
 
 namespace lb {
 namespace fs = std::filesystem;
@@ -55,34 +52,8 @@ pid_t spawn(const std::string& exe, const CiScenario& s, const fs::path& run_dir
   // A previous suite's files must not stand in for this run's.
   fs::remove(run_dir / eval::kResultsJson);
   fs::remove(run_dir / "junit.xml");
-  const std::string log = (run_dir / "ci.log").string();
-  std::vector<std::string> args = {exe, "run", s.file, "--out", run_dir.string(), "--quiet"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw RuntimeError("ci: cannot fork: " + std::string(std::strerror(errno)));
-  if (pid == 0) {
-    // Child: its own process group (a timeout kills it and anything it started), output to
-    // the run's log. Only async-signal-safe calls from here on.
-    setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  setpgid(pid, pid);  // also here, so a kill never races the child's own call
-  return pid;
-}
-
-int decode_status(int status) {
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  return detail::spawn_logged({exe, "run", s.file, "--out", run_dir.string(), "--quiet"},
+                              (run_dir / "ci.log").string(), "ci");
 }
 
 std::string tail_lines(const fs::path& file, std::size_t n) {
@@ -135,19 +106,14 @@ void reap(std::vector<Child>& running, std::vector<CiRunResult>& runs, const CiO
           std::size_t& done) {
   for (auto it = running.begin(); it != running.end();) {
     CiRunResult& r = runs[it->index];
-    int status = 0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
-    pid_t got = waitpid(it->pid, &status, WNOHANG);
-    if (got == 0 && opt.timeout_s > 0 && elapsed > opt.timeout_s) {
-      kill(-it->pid, SIGKILL);  // the child's own process group
-      got = waitpid(it->pid, &status, 0);
-      r.timed_out = true;
-    }
-    if (got == 0) {
+    const detail::ChildPoll p = detail::poll_child(it->pid, elapsed, opt.timeout_s);
+    if (!p.ended) {
       ++it;
       continue;
     }
-    r.exit_code = got > 0 ? decode_status(status) : -1;
+    r.timed_out = p.timed_out;
+    r.exit_code = p.exit_code;
     r.wall_s = elapsed;
     judge(r, opt.out_dir / r.scenario.name);
     if (opt.progress) print_done(r, ++done, runs.size());

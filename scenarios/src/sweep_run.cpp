@@ -1,17 +1,14 @@
 // Running a sweep's points: one `run` process each (fork/exec, its own process group), into
 // points/NNNN.tmp/, renamed to points/NNNN/ when its results are there (a killed sweep leaves
 // only .tmp folders, which a rerun redoes).
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <lb/core/atomic_file.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/run_folder.hpp>
@@ -19,6 +16,7 @@
 #include <lb/scenarios/yaml_fields.hpp>
 #include <thread>
 
+#include "child_process.hpp"
 #include "sweep_manifest.hpp"
 
 namespace lb {
@@ -57,35 +55,9 @@ fs::path prepare_point(const Study& s, const fs::path& dir, std::size_t i) {
 }
 
 pid_t spawn(const std::string& exe, const fs::path& folder) {
-  const std::string log = (folder / "sweep.log").string();
-  std::vector<std::string> args = {exe,     "run",           (folder / "scenario.yaml").string(),
-                                   "--out", folder.string(), "--quiet"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw RuntimeError("sweep: cannot fork: " + std::string(std::strerror(errno)));
-  if (pid == 0) {
-    // Child: its own process group (a timeout kills it and what it started); output to the
-    // point's log. Only async-signal-safe calls from here on.
-    setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  setpgid(pid, pid);
-  return pid;
-}
-
-int decode_status(int status) {
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  return detail::spawn_logged(
+      {exe, "run", (folder / "scenario.yaml").string(), "--out", folder.string(), "--quiet"},
+      (folder / "sweep.log").string(), "sweep");
 }
 
 bool folder_complete(const fs::path& folder) {
@@ -137,22 +109,15 @@ void reap(std::vector<Child>& running, SweepReport& rep, const Study& s, const S
           std::size_t& done) {
   for (auto it = running.begin(); it != running.end();) {
     SweepPointResult& r = rep.points[it->slot];
-    int status = 0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
-    pid_t got = waitpid(it->pid, &status, WNOHANG);
-    bool timed_out = false;
-    if (got == 0 && opt.timeout_s > 0 && elapsed > opt.timeout_s) {
-      kill(-it->pid, SIGKILL);
-      got = waitpid(it->pid, &status, 0);
-      timed_out = true;
-    }
-    if (got == 0) {
+    const detail::ChildPoll p = detail::poll_child(it->pid, elapsed, opt.timeout_s);
+    if (!p.ended) {
       ++it;
       continue;
     }
-    r.exit_code = got > 0 ? decode_status(status) : -1;
+    r.exit_code = p.exit_code;
     r.wall_s = elapsed;
-    settle(r, opt.out_dir, timed_out);
+    settle(r, opt.out_dir, p.timed_out);
     if (opt.progress) print_done(s, r, ++done, rep.points.size());
     it = running.erase(it);
   }

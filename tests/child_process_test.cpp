@@ -1,0 +1,90 @@
+// The child processes of `lidarbench ci` and `lidarbench sweep` (scenarios/src/child_process):
+// output into the log, exit codes and signals decoded, a timeout kills the child's group.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "../scenarios/src/child_process.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / ("lb_child_test_" + std::to_string(::getpid()));
+
+// Polls until the child ends (or 20 s pass, which fails the test).
+lb::detail::ChildPoll wait_for(pid_t pid, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const lb::detail::ChildPoll p = lb::detail::poll_child(pid, s, timeout_s);
+    if (p.ended || s > 20.0) return p;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+std::string read_all(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ChildProcess, OutputGoesToTheLogAndTheExitCodeComesBack) {
+  fs::create_directories(kDir);
+  const fs::path log = kDir / "a.log";
+  const pid_t pid = lb::detail::spawn_logged({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"},
+                                             log.string(), "test");
+  const lb::detail::ChildPoll p = wait_for(pid, 0.0);
+  ASSERT_TRUE(p.ended);
+  EXPECT_FALSE(p.timed_out);
+  EXPECT_EQ(p.exit_code, 3);
+  EXPECT_EQ(read_all(log), "out\nerr\n");
+  fs::remove_all(kDir);
+}
+
+TEST(ChildProcess, AMissingProgramExits127) {
+  fs::create_directories(kDir);
+  const pid_t pid =
+      lb::detail::spawn_logged({"/no/such/program"}, (kDir / "b.log").string(), "test");
+  EXPECT_EQ(wait_for(pid, 0.0).exit_code, 127);
+  fs::remove_all(kDir);
+}
+
+// A child past its timeout is killed with SIGKILL, and so is what it started (its group).
+TEST(ChildProcess, TimeoutKillsTheChildAndItsGroup) {
+  fs::create_directories(kDir);
+  const fs::path pidfile = kDir / "grandchild.pid";
+  const pid_t pid = lb::detail::spawn_logged(
+      {"/bin/sh", "-c", "sleep 30 & echo $! > " + pidfile.string() + "; wait"},
+      (kDir / "c.log").string(), "test");
+  while (!fs::exists(pidfile) || fs::file_size(pidfile) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const lb::detail::ChildPoll p = wait_for(pid, 0.3);
+  ASSERT_TRUE(p.ended);
+  EXPECT_TRUE(p.timed_out);
+  EXPECT_EQ(p.exit_code, 128 + 9);
+  const pid_t grandchild = std::stoi(read_all(pidfile));
+  bool gone = false;  // killed; reaped by init shortly after
+  for (int i = 0; i < 200 && !gone; ++i) {
+    gone =
+        ::kill(grandchild, 0) != 0 ||
+        read_all("/proc/" + std::to_string(grandchild) + "/stat").find(") Z") != std::string::npos;
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(gone) << "sleep " << grandchild << " outlived its group's kill";
+  fs::remove_all(kDir);
+}
+
+TEST(ChildProcess, DecodesSignals) {
+  EXPECT_EQ(lb::detail::decode_status(0), 0);
+  EXPECT_EQ(lb::detail::decode_status(3 << 8), 3);
+  EXPECT_EQ(lb::detail::decode_status(9), 128 + 9);  // killed by SIGKILL
+}
+
+}  // namespace

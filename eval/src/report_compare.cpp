@@ -1,21 +1,16 @@
 // lidarbench compare: headline metrics of several runs side by side, and the point statistics
 // of simulated and recorded clouds (sim vs real, issue 13).
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/eval/gnuplot.hpp>
 #include <lb/eval/report.hpp>
 #include <lb/eval/report_format.hpp>
 #include <sstream>
-
-extern char** environ;
 
 namespace lb::eval {
 
@@ -147,25 +142,11 @@ std::string overlay(const std::vector<RunPointStats>& runs, const std::string& i
   return out + "\n";
 }
 
-// Runs gnuplot on `script` in `dir`; "" on success, else why.
+// Writes `script` into `dir` and runs gnuplot on it; "" on success, else why.
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script,
                         const std::string& gnuplot) {
-  const std::filesystem::path gp = dir / "compare.gp", log = dir / "gnuplot.log";
-  write_file_atomic(gp, script);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::string arg0 = gnuplot, arg1 = gp.string();
-  char* argv[] = {arg0.data(), arg1.data(), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, gnuplot.c_str(), &fa, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return "cannot run " + gnuplot + ": " + std::strerror(rc);
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return gnuplot + " failed";
-  return "";
+  write_file_atomic(dir / "compare.gp", script);
+  return run_gnuplot_script(dir / "compare.gp", dir / "gnuplot.log", gnuplot);
 }
 
 std::string read_bytes(const std::filesystem::path& p) {

@@ -1,19 +1,14 @@
 // Figures for report.html: the paper's x_loc / y_loc over time, error against range,
 // availability by phase, and bird's-eye views of a few frames.
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <fcntl.h>
 
 #include <cstdio>
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
 #include <lb/eval/association.hpp>
+#include <lb/eval/gnuplot.hpp>
 #include <lb/eval/report_format.hpp>
 #include <lb/eval/report_plots.hpp>
 #include <set>
-
-extern char** environ;
 
 namespace lb::eval {
 
@@ -249,25 +244,10 @@ PlotSet make_plots(const std::filesystem::path& plots_dir, const std::vector<Fra
   const PlotScript script = plot_script(plots_dir, rows, results, data);
   if (script.plots.empty()) return set;
   std::filesystem::create_directories(plots_dir);
-  const std::filesystem::path gp = plots_dir / "plots.gp", log = plots_dir / "gnuplot.log";
+  const std::filesystem::path gp = plots_dir / "plots.gp";
   write_file_atomic(gp, script.text);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::string arg0 = gnuplot, arg1 = gp.string();
-  char* argv[] = {arg0.data(), arg1.data(), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, gnuplot.c_str(), &fa, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  int status = 0;
-  if (rc != 0) {
-    set.ok = false;
-    set.error = "cannot run " + gnuplot + ": " + std::strerror(rc);
-  } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    set.ok = false;
-    set.error = gnuplot + " failed; see " + log.string();
-  }
+  set.error = run_gnuplot_script(gp, plots_dir / "gnuplot.log", gnuplot);
+  set.ok = set.error.empty();
   for (const Plot& p : script.plots) {
     const auto tmp = p.png.parent_path() / ("." + p.png.filename().string() + ".tmp");
     std::error_code ec;

@@ -13,6 +13,8 @@
 #include <lb/sensors/cloud_io.hpp>
 #include <set>
 
+#include "partial_folder.hpp"
+
 namespace lb {
 namespace fs = std::filesystem;
 
@@ -102,15 +104,6 @@ std::string run_config_text(const fs::path& run_dir) {
   return eval::read_report_data(p).config_text;
 }
 
-struct TempDir {
-  fs::path path;
-  bool keep = false;
-  ~TempDir() {
-    std::error_code ec;
-    if (!keep) fs::remove_all(path, ec);
-  }
-};
-
 }  // namespace
 
 OfflineEvalSummary run_offline_eval(const OfflineEvalOptions& o) {
@@ -137,25 +130,14 @@ OfflineEvalSummary run_offline_eval(const OfflineEvalOptions& o) {
   m.detectors[o.name].frame_ms = {};
   m.detectors[o.name].stage_ms.clear();
   // 3. The outputs, in a folder that appears complete or not at all.
-  std::error_code ec;
-  fs::create_directories(out.parent_path(), ec);
-  if (ec) throw RuntimeError("cannot create " + out.parent_path().string() + ": " + ec.message());
-  TempDir tmp{out.parent_path() /
-              ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()))};
-  fs::remove_all(tmp.path, ec);
-  if (!fs::create_directory(tmp.path, ec))
-    throw RuntimeError("cannot create " + tmp.path.string() + ": " + ec.message());
-  eval::ReportOptions ro;
-  ro.title = "lidarbench eval: " + o.name + " on " + fs::absolute(o.run_dir).filename().string();
+  detail::PartialFolder tmp(out);
   const eval::ReportData data{run_config_text(o.run_dir), snapshots(o.run_dir, rf, frames)};
-  eval::write_eval_outputs(tmp.path, m, ev.rows(), data);
+  eval::write_eval_outputs(tmp.path(), m, ev.rows(), data);
   // As the runner's results.json (detection_stage.cpp): an external detector never fails a
   // frame here, so the list of failed frames is empty.
-  nlohmann::json results = eval::read_json_file(tmp.path / eval::kResultsJson);
-  results["detectors"][o.name]["failed_frame_indices"] = nlohmann::json::array();
-  write_file_atomic(tmp.path / eval::kResultsJson, results.dump(2) + "\n");
-  const eval::ReportResult rr = eval::render_report(tmp.path, ro);
-  if (!rr.plots_ok) spdlog::warn("report without figures: {}", rr.plot_error);
+  detail::patch_results_and_report(
+      tmp.path(), {{"detectors", {{o.name, {{"failed_frame_indices", nlohmann::json::array()}}}}}},
+      "lidarbench eval: " + o.name + " on " + fs::absolute(o.run_dir).filename().string());
   const nlohmann::json info = {{"command", "eval"},
                                {"run_dir", fs::absolute(o.run_dir).lexically_normal().string()},
                                {"detections", fs::absolute(o.detections).string()},
@@ -164,11 +146,8 @@ OfflineEvalSummary run_offline_eval(const OfflineEvalOptions& o) {
                                {"frames", frames.size()},
                                {"frames_with_detections", sum.frames_with_detections},
                                {"obstacles", det.n_obstacles}};
-  write_file_atomic(tmp.path / kMarker, info.dump(2) + "\n");
-  if (fs::exists(out, ec)) fs::remove_all(out, ec);  // empty, or an earlier evaluation
-  fs::rename(tmp.path, out, ec);
-  if (ec) throw RuntimeError("cannot move the evaluation to " + out.string() + ": " + ec.message());
-  tmp.keep = true;
+  write_file_atomic(tmp.path() / kMarker, info.dump(2) + "\n");
+  tmp.commit();  // replaces an empty folder or an earlier evaluation
   sum.frames = frames.size();
   sum.obstacles = det.n_obstacles;
   sum.out_dir = out;

@@ -13,6 +13,8 @@
 #include <memory>
 #include <set>
 
+#include "partial_folder.hpp"
+
 namespace lb {
 namespace fs = std::filesystem;
 
@@ -82,16 +84,6 @@ Prepared prepare(const ReplayOptions& o) {
   check_out_dir(o.out_dir);
   return p;
 }
-
-// Removes the temporary folder unless the run got to the rename.
-struct TempDir {
-  fs::path path;
-  bool keep = false;
-  ~TempDir() {
-    std::error_code ec;
-    if (!keep) fs::remove_all(path, ec);
-  }
-};
 
 nlohmann::json run_info(const ReplayOptions& o, const Prepared& p) {
   nlohmann::json j;
@@ -188,14 +180,10 @@ void write_scores(RunState& s, const fs::path& dir, const nlohmann::json& info,
   data.config_text = info.dump(2);
   eval::write_eval_outputs(dir, s.evaluator->metrics(), s.evaluator->rows(), data);
   // The eval library's by_range is about a target vehicle; replay adds all-object range errors.
-  nlohmann::json results = eval::read_json_file(dir / eval::kResultsJson);
-  results["replay"] = {{"range_errors", {{detector, s.ranges->to_json()}}},
-                       {"gate_m", s.evaluator->metrics().config.gate_m}};
-  write_file_atomic(dir / eval::kResultsJson, results.dump(2) + "\n");
-  eval::ReportOptions ro;
-  ro.title = "lidarbench detect: " + detector + " on labelled clouds";
-  const eval::ReportResult rr = eval::render_report(dir, ro);
-  if (!rr.plots_ok) spdlog::warn("report without figures: {}", rr.plot_error);
+  const nlohmann::json replay = {{"range_errors", {{detector, s.ranges->to_json()}}},
+                                 {"gate_m", s.evaluator->metrics().config.gate_m}};
+  detail::patch_results_and_report(dir, {{"replay", replay}},
+                                   "lidarbench detect: " + detector + " on labelled clouds");
 }
 
 }  // namespace
@@ -203,18 +191,11 @@ void write_scores(RunState& s, const fs::path& dir, const nlohmann::json& info,
 ReplaySummary run_replay(const ReplayOptions& o) {
   Prepared p = prepare(o);
   const fs::path out = fs::absolute(o.out_dir).lexically_normal();
-  std::error_code ec;
-  fs::create_directories(out.parent_path(), ec);
-  if (ec) throw RuntimeError("cannot create " + out.parent_path().string() + ": " + ec.message());
-  TempDir tmp{out.parent_path() /
-              ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()))};
-  fs::remove_all(tmp.path, ec);
-  if (!fs::create_directory(tmp.path, ec))
-    throw RuntimeError("cannot create " + tmp.path.string() + ": " + ec.message());
+  detail::PartialFolder tmp(out);
 
   RunState s;
-  s.jsonl = std::make_unique<AtomicOfstream>(tmp.path / "detections.jsonl");
-  s.timings = std::make_unique<AtomicOfstream>(tmp.path / "timings.csv");
+  s.jsonl = std::make_unique<AtomicOfstream>(tmp.path() / "detections.jsonl");
+  s.timings = std::make_unique<AtomicOfstream>(tmp.path() / "timings.csv");
   s.timings->stream() << "frame,stage,ms\n";
   if (p.scored) {
     s.evaluator = std::make_unique<eval::Evaluator>();
@@ -227,17 +208,15 @@ ReplaySummary run_replay(const ReplayOptions& o) {
   s.timings->commit();
 
   nlohmann::json info = run_info(o, p);
-  if (p.scored) write_scores(s, tmp.path, info, o.detector);
+  if (p.scored) write_scores(s, tmp.path(), info, o.detector);
   info["frames"] = s.frame;
   info["obstacles"] = s.obstacles;
   info["failed_frames"] = s.failed;
   info["kitti_intensity_scales"] = s.scales;
   info["status"] = "complete";
-  eval::write_point_stats(tmp.path / eval::kPointStatsJson, s.point_stats);
-  write_file_atomic(tmp.path / "run.json", info.dump(2) + "\n");
-  fs::rename(tmp.path, out, ec);
-  if (ec) throw RuntimeError("cannot move the run to " + out.string() + ": " + ec.message());
-  tmp.keep = true;
+  eval::write_point_stats(tmp.path() / eval::kPointStatsJson, s.point_stats);
+  write_file_atomic(tmp.path() / "run.json", info.dump(2) + "\n");
+  tmp.commit();
   return {s.frame, s.obstacles, p.scored, out};
 }
 

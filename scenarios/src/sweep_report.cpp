@@ -1,21 +1,17 @@
 // The sweep's report.html: the grid, the table, and for each axis and metric a gnuplot PNG
 // of the metric (mean over the other axes' points) against the axis, a line per detector.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
+#include <lb/eval/gnuplot.hpp>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "sweep_manifest.hpp"
-
-extern char** environ;
 
 namespace lb {
 namespace fs = std::filesystem;
@@ -105,27 +101,13 @@ std::string figure_script(const SweepManifest& man, const std::vector<SweepRow>&
 
 // Runs gnuplot on the script; renames each finished PNG into place. "" or why it failed.
 std::string run_gnuplot(const fs::path& script, const std::vector<Figure>& figs) {
-  const fs::path log = script.parent_path() / "gnuplot.log";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  std::string arg0 = "gnuplot", arg1 = script.string();
-  char* argv[] = {arg0.data(), arg1.data(), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, "gnuplot", &fa, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return std::string("cannot run gnuplot: ") + std::strerror(rc);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const std::string error = eval::run_gnuplot_script(script, script.parent_path() / "gnuplot.log");
   for (const Figure& f : figs) {
     const fs::path tmp = f.png.parent_path() / ("." + f.png.filename().string() + ".tmp");
     std::error_code ec;
     if (fs::exists(tmp, ec)) fs::rename(tmp, f.png, ec);
   }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "gnuplot failed; see " + log.string();
-  return "";
+  return error;
 }
 
 std::string table_html(const SweepManifest& m, const std::vector<SweepRow>& rows) {

@@ -1,0 +1,15 @@
+#pragma once
+// One gnuplot run for the reports (run, compare and sweep pages all draw their figures so).
+#include <filesystem>
+#include <string>
+
+namespace lb::eval {
+
+// Runs `gnuplot script` (gnuplot found on PATH unless it is a path) with its stdout and stderr
+// in `log`, and waits. Returns "" on success, else one line: "cannot run G: why" or
+// "G failed; see LOG".
+std::string run_gnuplot_script(const std::filesystem::path& script,
+                               const std::filesystem::path& log,
+                               const std::string& gnuplot = "gnuplot");
+
+}  // namespace lb::eval

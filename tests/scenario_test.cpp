@@ -61,6 +61,24 @@ TEST(Scenario, ShippedScenariosLoad) {
   }
 }
 
+// A model named relative to the scenario resolves once, whatever params follow it and however
+// the scenario itself is named (a relative path from the working folder used to be re-prefixed
+// once per later param: scenarios/scenarios/.../models/...).
+TEST(Scenario, ModelPathResolvesOnceFromARelativeScenarioPath) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(kSrc);
+  try {
+    const lb::ScenarioConfig c =
+        lb::load_scenario_file("scenarios/monza_serraglio_parabolica.yaml");
+    fs::current_path(cwd);
+    ASSERT_EQ(c.detectors.size(), 3u);
+    EXPECT_EQ(c.detectors[2].params.at("model"), "models/fcnn_compact.onnx");
+  } catch (...) {
+    fs::current_path(cwd);
+    throw;
+  }
+}
+
 TEST(Scenario, ValidFileFillsTheConfig) {
   const lb::ScenarioConfig c = lb::load_scenario_file(write_temp("ok.yaml", kValid));
   EXPECT_EQ(c.name, "t");

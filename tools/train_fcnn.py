@@ -140,7 +140,8 @@ def export_onnx(model, channels, path):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--data", required=True, help="lidarbench dataset folder")
+    p.add_argument("--data", required=True, nargs="+",
+                   help="lidarbench dataset folder(s): their train splits together")
     p.add_argument("--variant", choices=["full", "compact"], default="compact")
     p.add_argument("--steps", type=int, default=1000, help="optimiser steps in total")
     p.add_argument("--batch", type=int, default=4)
@@ -167,9 +168,12 @@ def main():
     torch.manual_seed(a.seed)
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(a.seed)
-    feats, targs = load_split(a.data, "train")
-    if feats is None:
-        sys.exit("no training frames in " + a.data)
+    parts = [load_split(d, "train") for d in a.data]
+    parts = [(f, t) for f, t in parts if f is not None]
+    if not parts:
+        sys.exit("no training frames in " + " ".join(a.data))
+    feats = np.concatenate([f for f, _ in parts]) if len(parts) > 1 else parts[0][0]
+    targs = np.concatenate([t for _, t in parts]) if len(parts) > 1 else parts[0][1]
     crop = min(a.crop, feats.shape[2] // 32 * 32)
     model = Fcnn(a.variant, feats.shape[1])
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)

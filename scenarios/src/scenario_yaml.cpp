@@ -180,14 +180,15 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
         if (!it->second.IsScalar())
           df.fail("params." + it->first.as<std::string>(), "expected a scalar");
         d.params[it->first.as<std::string>()] = it->second.as<std::string>();
-        // Model files are named relative to the scenario file, so a run works from any folder.
-        for (const char* key : {"model", "weights"}) {
-          const auto p = d.params.find(key);
-          if (p != d.params.end() && std::filesystem::path(p->second).is_relative())
-            p->second = (std::filesystem::path(f.file()).parent_path() / p->second)
-                            .lexically_normal()
-                            .string();
-        }
+      }
+      // Model files are named relative to the scenario file, so a run works from any folder
+      // (once, after all params: resolving inside the loop re-prefixed a relative path per key).
+      for (const char* key : {"model", "weights"}) {
+        const auto p = d.params.find(key);
+        if (p != d.params.end() && std::filesystem::path(p->second).is_relative())
+          p->second = (std::filesystem::path(f.file()).parent_path() / p->second)
+                          .lexically_normal()
+                          .string();
       }
       df.finish();
     }

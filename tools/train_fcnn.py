@@ -174,6 +174,7 @@ def main():
         sys.exit("no training frames in " + " ".join(a.data))
     feats = np.concatenate([f for f, _ in parts]) if len(parts) > 1 else parts[0][0]
     targs = np.concatenate([t for _, t in parts]) if len(parts) > 1 else parts[0][1]
+    del parts  # the per-folder arrays: training would otherwise hold every frame twice
     crop = min(a.crop, feats.shape[2] // 32 * 32)
     model = Fcnn(a.variant, feats.shape[1])
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)

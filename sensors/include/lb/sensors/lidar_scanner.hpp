@@ -30,7 +30,8 @@ struct LidarConfig {
   RayPath ray_path = RayPath::kPacket16;  // the faster path (bench/lidar_bench.cpp)
   // Firing sequences cast together, rays laid out laser-major so a 16-wide packet is one laser
   // over 16 consecutive firings (coherent); 1 = one packet per firing (all lasers, a 30-degree
-  // fan). Only the speed depends on it: the points are the same (tests/lidar_test.cpp).
+  // fan). Only the speed depends on it: the points are the same to float rounding
+  // (tests/lidar_paths_test.cpp).
   int block_sequences = 16;
 
   double noise_sigma_m() const { return range_noise_sigma_m.value_or(spec.range_noise_sigma_m); }

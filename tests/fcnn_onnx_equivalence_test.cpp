@@ -71,7 +71,8 @@ TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
   const fs::path input = dir / "data" / "features" / "000001.npy";  // the val frame
   const std::string cmd = python() + " " + LB_SOURCE_DIR + "/tools/train_fcnn.py --data " +
                           (dir / "data").string() + " --variant compact --steps 2 --batch 1" +
-                          " --crop 64 --threads 2 --seed 3 --onnx " + onnx.string() +
+                          " --crop 64 --threads 2 --seed 3 --flip --offset-weight 2" +
+                          " --object-crops 0.5 --onnx " + onnx.string() +
                           " --eval-input " + input.string() + " --eval-output " + out.string() +
                           " > " + (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << (dir / "log.txt");
@@ -94,4 +95,28 @@ TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
   EXPECT_LT(max_diff, 1e-4) << "largest output " << max_abs;
   EXPECT_GT(max_abs, 1e-3);  // not a trivially zero network
   fs::remove_all(dir);
+}
+
+// --object-crops: a crop drawn around an object cell holds it, also on the grid's border and
+// corners (the far range a uniform crop rarely reaches), and every legal start is drawn.
+TEST(FcnnTraining, ObjectCropsHoldTheirCellAndCoverAllStarts) {
+  if (std::system((python() + " -c 'import torch, numpy' >/dev/null 2>&1").c_str()) != 0)
+    GTEST_SKIP() << python() << " with torch and numpy is not installed";
+  const std::string script =
+      "import sys; sys.path.insert(0, '" + std::string(LB_SOURCE_DIR) + "/tools')\n"
+      "import numpy as np, train_fcnn as t\n"
+      "rng = np.random.default_rng(5); size, crop = 256, 128\n"
+      "for at in (0, 1, 127, 128, 200, 255):\n"
+      "    starts = {int(t.crop_origin(rng, at, size, crop)) for _ in range(4000)}\n"
+      "    lo, hi = max(0, at - crop + 1), min(at, size - crop)\n"
+      "    assert starts == set(range(lo, hi + 1)), (at, min(starts), max(starts))\n"
+      "f = np.zeros((2, 6, 64, 64), np.float32); g = np.zeros((2, 8, 64, 64), np.float32)\n"
+      "g[:, 0, 63, 0] = 1.0  # one object cell, in a corner\n"
+      "cells = [np.flatnonzero(x[0] > 0.5) for x in g]\n"
+      "x, y = t.random_crop(rng, f, g, 50, 32, True, cells, 1.0)\n"
+      "assert y[:, 0].sum() == 50, y[:, 0].sum()\n";
+  const fs::path py = fs::temp_directory_path() / "lb_object_crops_test.py";
+  std::ofstream(py) << script;
+  EXPECT_EQ(std::system((python() + " " + py.string()).c_str()), 0) << script;
+  fs::remove(py);
 }

@@ -5,27 +5,32 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 work="${1:-$root/out/fcnn_train}"
-steps="${2:-22000}"
+steps="${2:-25000}"
 bin="${LIDARBENCH:-$root/build/bin/lidarbench}"
 py="${LB_PYTHON:-/usr/bin/python3}"
 mkdir -p "$work"
 [ -d "$work/data/velodyne" ] || "$bin" dataset --config "$root/datasets/fcnn_train.yaml" --out "$work/data"
 [ -d "$work/more/velodyne" ] || "$bin" dataset --config "$root/datasets/fcnn_train_more.yaml" --out "$work/more"
 [ -d "$work/eval/velodyne" ] || "$bin" dataset --config "$root/datasets/fcnn_eval.yaml" --out "$work/eval"
-# Three phases, as the shipped model was trained (docs/models.md), each resuming from the
+# Four phases, as the shipped model was trained (docs/models.md), each resuming from the
 # checkpoint and doing nothing once it is past its end: 2,450 steps at a constant 2e-3 on the
 # 240 training frames; to 16,000 with mirrored crops, twice the offset weight and a linear decay
-# 1e-3 -> 5e-5; to STEPS on those frames plus the 1,200 of fcnn_train_more.yaml, 3e-4 -> 2e-5.
+# 1e-3 -> 5e-5; to 22,000 on those frames plus the 1,200 of fcnn_train_more.yaml, 3e-4 -> 2e-5;
+# to STEPS with half the crops drawn around an object cell (so that distant objects, near the
+# grid's border, are seen as often as near ones), 2e-4 -> 1e-5.
 train=("$py" "$root/tools/train_fcnn.py" --variant compact --batch 4 --crop 128 --seed 1 \
   --threads 2 --checkpoint "$work/compact.pt" --save-every 25)
 "${train[@]}" --data "$work/data" --steps $(( steps < 2450 ? steps : 2450 )) --lr 2e-3
 "${train[@]}" --data "$work/data" --steps $(( steps < 16000 ? steps : 16000 )) --lr 1e-3 \
   --lr-end 5e-5 --decay-from 2450 --flip --offset-weight 2
-"${train[@]}" --data "$work/data" "$work/more" --steps "$steps" --lr 3e-4 --lr-end 2e-5 \
-  --decay-from 16000 --flip --offset-weight 2 --onnx "$root/models/fcnn_compact.onnx"
+"${train[@]}" --data "$work/data" "$work/more" --steps $(( steps < 22000 ? steps : 22000 )) \
+  --lr 3e-4 --lr-end 2e-5 --decay-from 16000 --flip --offset-weight 2
+"${train[@]}" --data "$work/data" "$work/more" --steps "$steps" --lr 2e-4 --lr-end 1e-5 \
+  --decay-from 22000 --flip --offset-weight 2 --object-crops 0.5 \
+  --onnx "$root/models/fcnn_compact.onnx"
 rm -rf "$work/detect"
 "$bin" detect "$work/eval/velodyne" --out "$work/detect" --detector fcnn \
-  --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 --param box=amodal --param objectness_thresh=0.8 \
+  --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 --param box=amodal --param objectness_thresh=0.65 \
   --param confidence_thresh=0.5 \
   --labels "$work/eval/label_2" --calib "$work/eval/calib" --camera-fov 0
 echo "scores: $work/detect/results.json"

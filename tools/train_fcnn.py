@@ -67,6 +67,50 @@ class Fcnn(nn.Module):
         return self.deconv0(x)
 
 
+def widen_to_full(compact, rng):
+    """A full-width Fcnn computing exactly what `compact` computes (Net2WiderNet, Chen et al.
+    2016): full channel j of a widened layer copies compact channel j mod c. A compact input
+    channel that now arrives twice has its weight split between the two copies in a random
+    ratio (summing to 1), so the function is unchanged but the copies get different gradients
+    and come apart in training. The input (6 channels) and deconv0's 12 outputs stay as they are."""
+    full = Fcnn("full", compact.enc["conv0_1"].in_channels)
+    src = dict(compact.named_modules())
+
+    def source(n_full, n_compact, concat=False):
+        """Per full channel: the compact channel it copies (concat: [skip, up] halves)."""
+        if n_full == n_compact:
+            return np.arange(n_full)
+        if concat:
+            h, hc = n_full // 2, n_compact // 2
+            j = np.arange(n_full)
+            return np.where(j < h, j % hc, hc + (j - h) % hc)
+        return np.arange(n_full) % n_compact
+
+    with torch.no_grad():
+        for name, layer in full.named_modules():
+            if not isinstance(layer, (nn.Conv2d, nn.ConvTranspose2d)):
+                continue
+            c = src[name]
+            w = c.weight.detach().numpy()
+            deconv = isinstance(layer, nn.ConvTranspose2d)
+            n_in, n_out = (layer.in_channels, layer.out_channels)
+            ci, co = (c.in_channels, c.out_channels)
+            gi = source(n_in, ci, concat=name.startswith("refine."))
+            go = source(n_out, co)
+            wf = w[gi][:, go] if deconv else w[go][:, gi]  # deconv [in, out, k, k]
+            if n_in != ci:  # split each duplicated input between its two copies
+                split = rng.uniform(0.25, 0.75, size=(n_in // 2, n_out)).astype(np.float32)
+                ratio = np.concatenate([split, 1 - split]).reshape(n_in, n_out, 1, 1)
+                if name.startswith("refine."):  # [skip copies a, b | up copies a, b]
+                    q = n_in // 4
+                    ratio = np.concatenate([split[:q], 1 - split[:q], split[q:], 1 - split[q:]])
+                    ratio = ratio.reshape(n_in, n_out, 1, 1)
+                wf = wf * (ratio if deconv else ratio.transpose(1, 0, 2, 3))
+            layer.weight.copy_(torch.from_numpy(np.ascontiguousarray(wf)))
+            layer.bias.copy_(c.bias.detach()[torch.from_numpy(go)])
+    return full
+
+
 def load_split(data, split):
     with open(os.path.join(data, "ImageSets", split + ".txt")) as f:
         names = [l.strip() for l in f if l.strip()]
@@ -113,13 +157,27 @@ def mirror(x, y, axis):
     return x, y
 
 
-def random_crop(rng, feats, targs, batch, crop, flip=False):
+def crop_origin(rng, at, size, crop):
+    """A uniformly drawn crop start along one axis such that the crop holds cell `at`."""
+    return rng.integers(max(0, at - crop + 1), min(at, size - crop) + 1)
+
+
+def random_crop(rng, feats, targs, batch, crop, flip=False, object_cells=None, object_frac=0.0):
+    """Uniform crops, or with probability object_frac one that holds a uniformly drawn object
+    cell of the frame: a uniform crop holds a cell near the grid's border (the far range) far
+    less often than one near the sensor, so distant objects would be seen too rarely."""
     n, _, h, w = feats.shape
     idx = rng.integers(0, n, size=batch)
     xs, ys = [], []
     for i in idx:
-        r = rng.integers(0, h - crop + 1)
-        c = rng.integers(0, w - crop + 1)
+        cells = object_cells[i] if object_frac > 0 else None
+        if cells is not None and len(cells) and rng.random() < object_frac:
+            at = cells[rng.integers(0, len(cells))]
+            r = crop_origin(rng, at // w, h, crop)
+            c = crop_origin(rng, at % w, w, crop)
+        else:
+            r = rng.integers(0, h - crop + 1)
+            c = rng.integers(0, w - crop + 1)
         x = feats[i, :, r:r + crop, c:c + crop]
         y = targs[i, :, r:r + crop, c:c + crop]
         if flip:
@@ -155,6 +213,10 @@ def main():
                    help="stop (checkpoint, export) at this step; the schedule still ends at --steps")
     p.add_argument("--flip", action="store_true", help="random row and column mirrors")
     p.add_argument("--offset-weight", type=float, default=1.0, help="weight of the offset loss")
+    p.add_argument("--object-crops", type=float, default=0.0,
+                   help="fraction of crops drawn around a random object cell (0: all uniform)")
+    p.add_argument("--widen-from",
+                   help="compact checkpoint: start --variant full from its widened copy")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--checkpoint", help="resumed from when present, saved every --save-every")
@@ -165,6 +227,8 @@ def main():
     a = p.parse_args()
     if a.crop % 32:
         sys.exit("--crop must be a multiple of 32")
+    if not 0.0 <= a.object_crops <= 1.0:
+        sys.exit("--object-crops must be in [0, 1]")
     torch.manual_seed(a.seed)
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(a.seed)
@@ -176,7 +240,17 @@ def main():
     targs = np.concatenate([t for _, t in parts]) if len(parts) > 1 else parts[0][1]
     del parts  # the per-folder arrays: training would otherwise hold every frame twice
     crop = min(a.crop, feats.shape[2] // 32 * 32)
+    object_cells = None
+    if a.object_crops > 0:  # flat indices of each frame's object cells (objectness target)
+        object_cells = [np.flatnonzero(t[0] > 0.5) for t in targs]
     model = Fcnn(a.variant, feats.shape[1])
+    if a.widen_from and not (a.checkpoint and os.path.exists(a.checkpoint)):
+        if a.variant != "full":
+            sys.exit("--widen-from needs --variant full")
+        compact = Fcnn("compact", feats.shape[1])
+        compact.load_state_dict(torch.load(a.widen_from)["model"])
+        model = widen_to_full(compact, rng)
+        print("widened", a.widen_from)
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)
     step = 0
     if a.checkpoint and os.path.exists(a.checkpoint):
@@ -197,7 +271,8 @@ def main():
             lr = a.lr + (a.lr_end - a.lr) * min(1.0, max(0.0, frac))
         for g in opt.param_groups:
             g["lr"] = lr
-        x, y = random_crop(rng, feats, targs, a.batch, crop, a.flip)
+        x, y = random_crop(rng, feats, targs, a.batch, crop, a.flip, object_cells,
+                           a.object_crops)
         loss = fcnn_loss(model(x), x, y, a.offset_weight)
         opt.zero_grad()
         loss.backward()

@@ -21,6 +21,7 @@ FcnnDetector::FcnnDetector(const FcnnConfig& config)
 FcnnDetector::FcnnDetector(const FcnnConfig& config, FcnnNet net)
     : config_(config), net_(std::move(net)) {
   validate(config_.grid);
+  validate_mirror_passes(config_);
   set_fcnn_threads(config_.threads);
 }
 
@@ -68,7 +69,8 @@ DetectionResult FcnnDetector::detect(const LidarFrame& frame) {
   const FcnnFeatures features = fcnn_features(frame.points, config_.grid);
   result.timings.push_back({"features", ms_since(t0)});
   t0 = Clock::now();
-  const FcnnMaps maps = decode_fcnn_output(net_.forward(features), features);
+  const FcnnMaps maps =
+      decode_fcnn_output(forward_mirror_averaged(net_, features, config_.mirror_passes), features);
   result.timings.push_back({"inference", ms_since(t0)});
   t0 = Clock::now();
   const std::vector<FcnnCluster> clusters = cluster2d(maps, features.point_cell, frame.points,

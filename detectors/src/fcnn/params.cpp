@@ -78,6 +78,15 @@ void parse_choices(FcnnConfig& c, const DetectorParams& p) {
 
 }  // namespace
 
+void validate_mirror_passes(const FcnnConfig& c) {
+  if (c.mirror_passes != 1 && c.mirror_passes != 2 && c.mirror_passes != 4)
+    throw std::invalid_argument("mirror_passes: " + std::to_string(c.mirror_passes) +
+                                " is not 1, 2 or 4");
+  // The 8-channel layout's direction and distance features are not mirror-invariant.
+  if (c.mirror_passes > 1 && c.grid.channels != 6)
+    throw std::invalid_argument("mirror_passes: needs the 6-channel features (channels: 6)");
+}
+
 FcnnConfig parse_fcnn_params(const DetectorParams& p) {
   static const std::set<std::string> known = {"model",
                                               "weights",
@@ -94,7 +103,8 @@ FcnnConfig parse_fcnn_params(const DetectorParams& p) {
                                               "use_all_grids",
                                               "box",
                                               "backend",
-                                              "threads"};
+                                              "threads",
+                                              "mirror_passes"};
   for (const auto& [key, value] : p)
     if (!known.count(key)) throw std::invalid_argument(key + ": unknown fcnn parameter");
   FcnnConfig c;
@@ -113,7 +123,9 @@ FcnnConfig parse_fcnn_params(const DetectorParams& p) {
   get("min_points", c.cluster.min_points, to_int);
   get("use_all_grids", c.cluster.use_all_grids, to_bool);
   get("threads", c.threads, to_int);
+  get("mirror_passes", c.mirror_passes, to_int);
   validate(c.grid);
+  validate_mirror_passes(c);
   if (c.threads < 0) throw std::invalid_argument("threads: must be >= 0");
   if (auto it = p.find("weights"); it != p.end()) c.weights_path = it->second;
   const auto model = p.find("model");

@@ -42,6 +42,16 @@ FcnnMaps make_fcnn_maps(int rows, int cols);
 // Applies the sigmoids (objectness, confidence, classes) and the non-empty mask.
 FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features);
 
+// Test-time mirrors (mirror.cpp). The features of the grid mirrored along its rows (x -> -x)
+// and/or columns (y -> -y); only `data` is filled, which is all FcnnNet::forward reads.
+FcnnFeatures mirror_features(const FcnnFeatures& features, bool mirror_rows, bool mirror_cols);
+// A mirrored grid's raw output mapped back onto the unmirrored grid: cells mirrored again, the
+// offset along each mirrored axis negated, sin 2 theta negated when exactly one axis is.
+FcnnRawOutput unmirror_output(const FcnnRawOutput& out, bool mirror_rows, bool mirror_cols);
+// The raw output averaged over `passes` (1, 2 or 4) networks runs: the grid as it is, then its
+// row mirror, its column mirror and both. Throws std::invalid_argument for another count.
+FcnnRawOutput forward_mirror_averaged(FcnnNet& net, const FcnnFeatures& features, int passes);
+
 // One Cluster2D component that passed the filters.
 struct FcnnCluster {
   std::vector<int> cells;                          // row * cols + col

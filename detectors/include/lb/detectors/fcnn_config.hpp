@@ -53,6 +53,7 @@ struct FcnnConfig {
   std::string model_path;    // .onnx, or a Caffe .prototxt
   std::string weights_path;  // the .caffemodel for a .prototxt (default: same stem)
   int threads = 0;           // OpenCV worker threads; 0 keeps OpenCV's default [threads]
+  int mirror_passes = 1;     // network runs averaged: 1, 2 (+ row mirror), 4 (+ column, both)
 };
 
 const char* to_string(FcnnVariant v);

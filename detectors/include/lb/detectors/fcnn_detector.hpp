@@ -33,10 +33,14 @@ std::vector<Obstacle> fcnn_obstacles(const std::vector<FcnnCluster>& clusters,
 // the source tree when that file exists), weights (.caffemodel), variant (full|compact),
 // grid (cells), range_m, channels (6|8), min_z_m, max_z_m, objectness_thresh,
 // confidence_thresh, height_thresh_m, min_points, use_all_grids (true|false),
-// box (min_area|heading|amodal), backend (opencv|cuda), threads.
+// box (min_area|heading|amodal), backend (opencv|cuda), threads, mirror_passes (1|2|4).
 // The layers come from the model file; variant only picks the default file name.
 // Throws std::invalid_argument("key: why").
 FcnnConfig parse_fcnn_params(const DetectorParams& params);
+
+// Throws std::invalid_argument("mirror_passes: why") unless mirror_passes is 1, 2 or 4, and
+// 1 whenever the features are not the (mirror-invariant) 6-channel layout.
+void validate_mirror_passes(const FcnnConfig& config);
 
 // The registry factory: make_fcnn_detector(params) = FcnnDetector(parse_fcnn_params(params)).
 std::unique_ptr<Detector> make_fcnn_detector(const DetectorParams& params);

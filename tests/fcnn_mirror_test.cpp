@@ -89,9 +89,8 @@ TEST(FcnnMirror, FourPassAverageIsExactlyMirrorEquivariant) {
   const lb::FcnnFeatures f = random_features(2);
   EXPECT_EQ(lb::forward_mirror_averaged(net, f, 1).data, net.forward(f).data);
   const lb::FcnnRawOutput avg = lb::forward_mirror_averaged(net, f, 4);
-  const lb::FcnnRawOutput avg_of_mirror =
-      lb::unmirror_output(lb::forward_mirror_averaged(net, lb::mirror_features(f, false, true), 4),
-                          false, true);
+  const lb::FcnnRawOutput avg_of_mirror = lb::unmirror_output(
+      lb::forward_mirror_averaged(net, lb::mirror_features(f, false, true), 4), false, true);
   ASSERT_EQ(avg.data.size(), avg_of_mirror.data.size());
   float max_diff = 0, max_abs = 0;
   for (std::size_t i = 0; i < avg.data.size(); ++i) {

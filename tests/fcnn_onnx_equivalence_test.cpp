@@ -21,6 +21,21 @@ std::string python() {
   return p ? p : "/usr/bin/python3";
 }
 
+bool have_torch() {
+  return std::system((python() + " -c 'import torch, numpy' >/dev/null 2>&1").c_str()) == 0;
+}
+
+// Runs a Python script with tools/ on the import path (train_fcnn's functions) from a temp file
+// named after the test (ctest runs tests in parallel); its exit code.
+int run_python(const std::string& name, const std::string& script) {
+  const fs::path py = fs::temp_directory_path() / ("lb_" + name + ".py");
+  std::ofstream(py) << "import sys; sys.path.insert(0, '" << LB_SOURCE_DIR << "/tools')\n"
+                    << script;
+  const int rc = std::system((python() + " " + py.string()).c_str());
+  fs::remove(py);
+  return rc;
+}
+
 // Reads a float32 C-order .npy (NumPy 1.0 header) with its shape.
 struct Npy {
   std::vector<int> shape;
@@ -59,7 +74,7 @@ Npy read_npy(const fs::path& path) {
 }  // namespace
 
 TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
-  if (std::system((python() + " -c 'import torch, numpy' >/dev/null 2>&1").c_str()) != 0)
+  if (!have_torch())
     GTEST_SKIP() << python() << " with torch and numpy is not installed "
                  << "(apt-get install python3-torch python3-numpy; LB_PYTHON overrides)";
   const fs::path dir = fs::temp_directory_path() / "lb_fcnn_equivalence_test";
@@ -72,9 +87,9 @@ TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
   const std::string cmd = python() + " " + LB_SOURCE_DIR + "/tools/train_fcnn.py --data " +
                           (dir / "data").string() + " --variant compact --steps 2 --batch 1" +
                           " --crop 64 --threads 2 --seed 3 --flip --offset-weight 2" +
-                          " --object-crops 0.5 --onnx " + onnx.string() +
-                          " --eval-input " + input.string() + " --eval-output " + out.string() +
-                          " > " + (dir / "log.txt").string() + " 2>&1";
+                          " --object-crops 0.5 --onnx " + onnx.string() + " --eval-input " +
+                          input.string() + " --eval-output " + out.string() + " > " +
+                          (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << (dir / "log.txt");
   const Npy in = read_npy(input), want = read_npy(out);
   ASSERT_EQ(in.shape, (std::vector<int>{6, 128, 128}));
@@ -100,10 +115,8 @@ TEST(FcnnOnnxEquivalence, PyTorchExportRunsIdenticallyInOpenCv) {
 // --object-crops: a crop drawn around an object cell holds it, also on the grid's border and
 // corners (the far range a uniform crop rarely reaches), and every legal start is drawn.
 TEST(FcnnTraining, ObjectCropsHoldTheirCellAndCoverAllStarts) {
-  if (std::system((python() + " -c 'import torch, numpy' >/dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << python() << " with torch and numpy is not installed";
+  if (!have_torch()) GTEST_SKIP() << python() << " with torch and numpy is not installed";
   const std::string script =
-      "import sys; sys.path.insert(0, '" + std::string(LB_SOURCE_DIR) + "/tools')\n"
       "import numpy as np, train_fcnn as t\n"
       "rng = np.random.default_rng(5); size, crop = 256, 128\n"
       "for at in (0, 1, 127, 128, 200, 255):\n"
@@ -115,8 +128,27 @@ TEST(FcnnTraining, ObjectCropsHoldTheirCellAndCoverAllStarts) {
       "cells = [np.flatnonzero(x[0] > 0.5) for x in g]\n"
       "x, y = t.random_crop(rng, f, g, 50, 32, True, cells, 1.0)\n"
       "assert y[:, 0].sum() == 50, y[:, 0].sum()\n";
-  const fs::path py = fs::temp_directory_path() / "lb_object_crops_test.py";
-  std::ofstream(py) << script;
-  EXPECT_EQ(std::system((python() + " " + py.string()).c_str()), 0) << script;
-  fs::remove(py);
+  EXPECT_EQ(run_python(::testing::UnitTest::GetInstance()->current_test_info()->name(), script), 0)
+      << script;
+}
+
+// --widen-from: the full-width network built from a compact one computes the same function
+// (Net2WiderNet), while the two copies of a widened channel have different weights.
+TEST(FcnnTraining, WidenedFullNetworkComputesTheCompactOne) {
+  if (!have_torch()) GTEST_SKIP() << python() << " with torch and numpy is not installed";
+  const std::string script =
+      "import numpy as np, torch, train_fcnn as t\n"
+      "torch.manual_seed(4); compact = t.Fcnn('compact', 6).eval()\n"
+      "full = t.widen_to_full(compact, np.random.default_rng(4)).eval()\n"
+      "assert full.enc['conv2'].out_channels == 64 and full.deconv0.out_channels == 12\n"
+      "x = torch.rand(1, 6, 96, 64)\n"
+      "with torch.no_grad(): a, b = compact(x), full(x)\n"
+      "err = float((a - b).abs().max()); big = float(a.abs().max())\n"
+      "assert big > 1e-3 and err < 1e-4 * max(1.0, big), (err, big)\n"
+      "w = full.refine['deconv2_1'].weight  # [out 64, in 128]: copies of input 0 are 0 and 32\n"
+      "assert not torch.allclose(w[:, 0], w[:, 32])\n"
+      "c = compact.refine['deconv2_1'].weight  # [out 32, in 64]\n"
+      "assert torch.allclose(w[:, 0] + w[:, 32], c[:, 0].repeat(2, 1, 1))\n";
+  EXPECT_EQ(run_python(::testing::UnitTest::GetInstance()->current_test_info()->name(), script), 0)
+      << script;
 }

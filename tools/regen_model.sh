@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Regenerates models/fcnn_compact.onnx from scratch (docs/models.md): the training set, the
 # training run (resumable through the checkpoint), the export, and the held-out evaluation.
-# Usage: tools/regen_model.sh [WORK_DIR] [STEPS]   (needs python3-torch, python3-numpy)
+# Usage: tools/regen_model.sh [WORK_DIR] [STEPS] [FULL_STEPS]   (needs python3-torch, python3-numpy)
+# FULL_STEPS (default 3500; 0 skips it) fine-tunes models/fcnn_full.onnx from the widened compact.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 work="${1:-$root/out/fcnn_train}"
 steps="${2:-25000}"
+full_steps="${3:-3500}"
 bin="${LIDARBENCH:-$root/build/bin/lidarbench}"
 py="${LB_PYTHON:-/usr/bin/python3}"
 mkdir -p "$work"
@@ -28,6 +30,14 @@ train=("$py" "$root/tools/train_fcnn.py" --variant compact --batch 4 --crop 128 
 "${train[@]}" --data "$work/data" "$work/more" --steps "$steps" --lr 2e-4 --lr-end 1e-5 \
   --decay-from 22000 --flip --offset-weight 2 --object-crops 0.5 \
   --onnx "$root/models/fcnn_compact.onnx"
+# The full widths start from the compact network widened to them (train_fcnn.py --widen-from:
+# the same function, Net2WiderNet) and are fine-tuned like phase 4.
+if [ "$full_steps" -gt 0 ]; then
+  "$py" "$root/tools/train_fcnn.py" --variant full --widen-from "$work/compact.pt" --batch 4 \
+    --crop 128 --seed 1 --threads 2 --checkpoint "$work/full.pt" --save-every 25 \
+    --data "$work/data" "$work/more" --steps "$full_steps" --lr 2e-4 --lr-end 1e-5 --flip \
+    --offset-weight 2 --object-crops 0.5 --onnx "$root/models/fcnn_full.onnx"
+fi
 rm -rf "$work/detect"
 "$bin" detect "$work/eval/velodyne" --out "$work/detect" --detector fcnn \
   --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 --param box=amodal --param objectness_thresh=0.65 \

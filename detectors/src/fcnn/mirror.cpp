@@ -49,8 +49,8 @@ FcnnRawOutput unmirror_output(const FcnnRawOutput& out, bool mirror_rows, bool m
   FcnnRawOutput back;
   back.rows = out.rows;
   back.cols = out.cols;
-  back.data = mirror_planes(out.data, kFcnnOutputChannels, out.rows, out.cols, mirror_rows,
-                            mirror_cols);
+  back.data =
+      mirror_planes(out.data, kFcnnOutputChannels, out.rows, out.cols, mirror_rows, mirror_cols);
   if (mirror_rows) negate_plane(back, kChOffsetRow);
   if (mirror_cols) negate_plane(back, kChOffsetCol);
   // theta -> pi - theta (rows) or -theta (columns): sin 2 theta changes sign once per mirror.

@@ -35,4 +35,4 @@ detectors:
   - geometric_lshape
   - name: fcnn
     params: {model: ../models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40,
-             box: amodal, objectness_thresh: 0.65, confidence_thresh: 0.5}
+             box: amodal, objectness_thresh: 0.5, confidence_thresh: 0.5}

@@ -282,12 +282,15 @@ TEST(FcnnModelFile, CudaBackendFailsClearlyWhereOpenCvLacksIt) {
 
 TEST(FcnnDetector, RegistryRequiresAModel) {
   ASSERT_TRUE(lb::detector_registry().has("fcnn"));
-  try {
-    lb::detector_registry().create("fcnn", {{"variant", "compact"}});
-    if (!fs::exists(fs::path(LB_SOURCE_DIR) / "models/fcnn_compact.onnx"))
-      ADD_FAILURE() << "created an fcnn detector without a model file";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("model:", 0), 0u) << e.what();
+  // The shipped models (models/fcnn_<variant>.onnx) are the defaults; without one: "model: ...".
+  for (const std::string variant : {"compact", "full"}) {
+    try {
+      lb::detector_registry().create("fcnn", {{"variant", variant}});
+      if (!fs::exists(fs::path(LB_SOURCE_DIR) / ("models/fcnn_" + variant + ".onnx")))
+        ADD_FAILURE() << "created an fcnn detector without a model file";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("model:", 0), 0u) << e.what();
+    }
   }
   EXPECT_THROW(lb::parse_fcnn_params({{"model", "m.onnx"}, {"variant", "huge"}}),
                std::invalid_argument);

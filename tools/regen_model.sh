@@ -40,7 +40,7 @@ if [ "$full_steps" -gt 0 ]; then
 fi
 rm -rf "$work/detect"
 "$bin" detect "$work/eval/velodyne" --out "$work/detect" --detector fcnn \
-  --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 --param box=amodal --param objectness_thresh=0.65 \
+  --param model="$root/models/fcnn_compact.onnx" --param grid=256 --param range_m=40 --param box=amodal --param objectness_thresh=0.5 \
   --param confidence_thresh=0.5 \
   --labels "$work/eval/label_2" --calib "$work/eval/calib" --camera-fov 0
 echo "scores: $work/detect/results.json"

@@ -1,0 +1,75 @@
+// The shipped FCNN models (models/, docs/models.md) on issue 8's held-out set: the set is
+// generated from datasets/fcnn_eval.yaml (deterministic by seed, about a second), each model is
+// scored by `lidarbench detect` with the post-processing its model card gives, and the card's
+// figures are checked: the count of vehicles found within 1 m of their centre (within 40 m),
+// give or take two (OpenCV's float sums may differ between CPUs), and for the model the card
+// says reaches it, the issue's target recall of 0.9.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <lb/scenarios/dataset.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSrc = LB_SOURCE_DIR;
+const fs::path kDir = fs::temp_directory_path() / "lb_shipped_models_test";
+
+struct CardFigures {
+  std::string model;   // under models/
+  std::string params;  // --param list of the model card
+  int true_positives;  // centre within 1 m, of the 162 held-out vehicles
+  bool meets_target;   // recall >= 0.9 at 1 m
+};
+
+class ShippedModels : public ::testing::TestWithParam<CardFigures> {};
+
+TEST_P(ShippedModels, HeldOutRecallIsTheModelCards) {
+  const CardFigures& card = GetParam();
+  const fs::path model = fs::path(kSrc) / "models" / card.model;
+  ASSERT_TRUE(fs::exists(model)) << model;
+  const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
+  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
+  // A folder per model: ctest runs the two in parallel processes.
+  const fs::path dir = kDir / card.model, data = dir / "eval", out = dir / "detect";
+  fs::remove_all(dir);
+  lb::generate_dataset(lb::load_dataset_config(kSrc + "/datasets/fcnn_eval.yaml"), data);
+  const std::string cmd = bin + " detect " + (data / "velodyne").string() + " --out " +
+                          out.string() + " --detector fcnn --param model=" + model.string() +
+                          " --param grid=256 --param range_m=40 " + card.params + " --labels " +
+                          (data / "label_2").string() + " --calib " + (data / "calib").string() +
+                          " --camera-fov 0 > " + (dir / "log.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << lb_test::slurp(dir / "log.txt");
+  const nlohmann::json r = nlohmann::json::parse(lb_test::slurp(out / "results.json"));
+  const nlohmann::json& pr = r["detectors"]["fcnn"]["exact"]["pr"]["centre_1m"];
+  const int tp = pr["tp"], fn = pr["fn"];
+  EXPECT_EQ(tp + fn, 162) << "the held-out set changed (datasets/fcnn_eval.yaml)";
+  if (card.meets_target) {
+    EXPECT_GE(pr["recall"].get<double>(), 0.9) << tp << " of " << tp + fn;
+  }
+  EXPECT_NEAR(tp, card.true_positives, 2) << "docs/models.md states " << card.true_positives;
+  fs::remove_all(dir);
+}
+
+// The figures and thresholds of docs/models.md.
+INSTANTIATE_TEST_SUITE_P(
+    Cards, ShippedModels,
+    ::testing::Values(CardFigures{"fcnn_compact.onnx",
+                                  "--param box=amodal --param objectness_thresh=0.5 "
+                                  "--param confidence_thresh=0.5 --param min_points=3",
+                                  145, false},
+                      CardFigures{"fcnn_full.onnx",
+                                  "--param box=amodal --param objectness_thresh=0.65 "
+                                  "--param confidence_thresh=0.5 --param min_points=3",
+                                  148, true}),
+    [](const ::testing::TestParamInfo<CardFigures>& i) {
+      return i.param.model.substr(0, i.param.model.find('.'));
+    });
+
+}  // namespace

@@ -99,12 +99,10 @@ def widen_to_full(compact, rng):
             go = source(n_out, co)
             wf = w[gi][:, go] if deconv else w[go][:, gi]  # deconv [in, out, k, k]
             if n_in != ci:  # split each duplicated input between its two copies
-                split = rng.uniform(0.25, 0.75, size=(n_in // 2, n_out)).astype(np.float32)
-                ratio = np.concatenate([split, 1 - split]).reshape(n_in, n_out, 1, 1)
-                if name.startswith("refine."):  # [skip copies a, b | up copies a, b]
-                    q = n_in // 4
-                    ratio = np.concatenate([split[:q], 1 - split[:q], split[q:], 1 - split[q:]])
-                    ratio = ratio.reshape(n_in, n_out, 1, 1)
+                split = rng.uniform(0.25, 0.75, size=(ci, n_out)).astype(np.float32)
+                first = np.zeros(n_in, bool)  # the first full copy of each compact input
+                first[np.unique(gi, return_index=True)[1]] = True
+                ratio = np.where(first[:, None], split[gi], 1 - split[gi])[:, :, None, None]
                 wf = wf * (ratio if deconv else ratio.transpose(1, 0, 2, 3))
             layer.weight.copy_(torch.from_numpy(np.ascontiguousarray(wf)))
             layer.bias.copy_(c.bias.detach()[torch.from_numpy(go)])

@@ -58,9 +58,13 @@ FcnnRawOutput unmirror_output(const FcnnRawOutput& out, bool mirror_rows, bool m
   return back;
 }
 
-FcnnRawOutput forward_mirror_averaged(FcnnNet& net, const FcnnFeatures& features, int passes) {
+void check_mirror_passes(int passes) {
   if (passes != 1 && passes != 2 && passes != 4)
     throw std::invalid_argument("mirror_passes: " + std::to_string(passes) + " is not 1, 2 or 4");
+}
+
+FcnnRawOutput forward_mirror_averaged(FcnnNet& net, const FcnnFeatures& features, int passes) {
+  check_mirror_passes(passes);
   FcnnRawOutput sum = net.forward(features);
   if (passes == 1) return sum;
   // Pass 2 mirrors the rows; passes 3 and 4 the columns, then both.

@@ -79,9 +79,7 @@ void parse_choices(FcnnConfig& c, const DetectorParams& p) {
 }  // namespace
 
 void validate_mirror_passes(const FcnnConfig& c) {
-  if (c.mirror_passes != 1 && c.mirror_passes != 2 && c.mirror_passes != 4)
-    throw std::invalid_argument("mirror_passes: " + std::to_string(c.mirror_passes) +
-                                " is not 1, 2 or 4");
+  check_mirror_passes(c.mirror_passes);
   // The 8-channel layout's direction and distance features are not mirror-invariant.
   if (c.mirror_passes > 1 && c.grid.channels != 6)
     throw std::invalid_argument("mirror_passes: needs the 6-channel features (channels: 6)");

@@ -48,6 +48,8 @@ FcnnFeatures mirror_features(const FcnnFeatures& features, bool mirror_rows, boo
 // A mirrored grid's raw output mapped back onto the unmirrored grid: cells mirrored again, the
 // offset along each mirrored axis negated, sin 2 theta negated when exactly one axis is.
 FcnnRawOutput unmirror_output(const FcnnRawOutput& out, bool mirror_rows, bool mirror_cols);
+// Throws std::invalid_argument("mirror_passes: ...") unless passes is 1, 2 or 4.
+void check_mirror_passes(int passes);
 // The raw output averaged over `passes` (1, 2 or 4) networks runs: the grid as it is, then its
 // row mirror, its column mirror and both. Throws std::invalid_argument for another count.
 FcnnRawOutput forward_mirror_averaged(FcnnNet& net, const FcnnFeatures& features, int passes);

@@ -150,7 +150,8 @@ ScenarioRunCost run_scenario_child(const fs::path& tmp, bool quick) {
                        std::to_string(r.exit_code));
   cost.wall_s = r.wall_s;
   cost.peak_rss_mib = r.peak_rss_mib;
-  return cost;
+  const fs::path info = tmp / "run" / "run.json";
+  return with_run_info(cost, read_text(info), info.string());
 }
 
 void bench_command(const BenchArgs& a) {

@@ -63,13 +63,27 @@ const lb::BenchFigure* figure(const lb::BenchFigures& f, const std::string& key)
   return nullptr;
 }
 
+// The run.json fields the bench reads: the simulated duration and the wall split.
+const char* const kRunJson = R"({"status": "complete", "sim_time_s": 40.0, "wall_s": 12.0,
+  "stage_wall_s": {"setup": 1.5, "traffic": 2.0, "lidar": 4.0, "gnss": 0.5,
+                   "detectors": {"geometric": 3.0, "fcnn": 0.25}, "evaluation": 0.5,
+                   "writing": 0.25}})";
+
+lb::ScenarioRunCost run_cost(const std::string& scenario, double wall_s, double rss_mib) {
+  lb::ScenarioRunCost c;
+  c.scenario = scenario;
+  c.wall_s = wall_s;
+  c.peak_rss_mib = rss_mib;
+  return c;
+}
+
 lb::BenchInputs all_inputs() {
   lb::BenchInputs in;
   in.lidar = lb::parse_benchmark_json(kLidarJson, "lidar_bench");
   in.geometric = lb::parse_benchmark_json(kGeometricJson, "geometric_bench");
   in.fcnn = lb::parse_benchmark_json(kFcnnJson, "fcnn_bench");
   in.sim = lb::parse_benchmark_json(kSimJson, "sim_bench");
-  in.run = lb::ScenarioRunCost{"following", 12.5, 800.0};
+  in.run = lb::with_run_info(run_cost("following", 12.5, 800.0), kRunJson, "run.json");
   return in;
 }
 
@@ -126,6 +140,7 @@ TEST(BenchReport, ExtractsEveryHeadlineFigureExactly) {
                                                      {"fcnn_compact_inference_ms", 60.0},
                                                      {"sim_realtime_factor", 5.0},
                                                      {"run_default_s", 12.5},
+                                                     {"run_default_sim_s", 40.0},
                                                      {"peak_rss_mib", 800.0}};
   for (const auto& [key, value] : expected) {
     const lb::BenchFigure* g = figure(f, key);
@@ -150,6 +165,33 @@ TEST(BenchReport, TargetsAreJudged) {
   EXPECT_NE(table.find("NO"), std::string::npos);
 }
 
+TEST(BenchReport, DefaultRunSplitAndRealTimeTarget) {
+  const lb::BenchFigures f = lb::extract_bench_figures(all_inputs());
+  std::map<std::string, double> split;
+  for (const lb::BenchFigure& g : f.run_stages) split[g.key] = g.value;
+  const std::map<std::string, double> expected = {
+      {"setup", 1.5},      {"traffic", 2.0},        {"lidar", 4.0},
+      {"gnss", 0.5},       {"detector:fcnn", 0.25}, {"detector:geometric", 3.0},
+      {"evaluation", 0.5}, {"writing", 0.25}};
+  EXPECT_EQ(split, expected);
+  EXPECT_EQ(figure(f, "run_default_s")->target, "<= 40");  // faster than real time
+  EXPECT_NE(lb::format_bench_table(f).find("Default run wall split:"), std::string::npos);
+  const auto j = nlohmann::json::parse(lb::bench_figures_json(f, {}));
+  EXPECT_DOUBLE_EQ(j.at("run_default_stage_s").at("detector:geometric").get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(j.at("run_default_sim_s").get<double>(), 40.0);
+  // Slower than real time is not met.
+  lb::BenchInputs slow = all_inputs();
+  slow.run->wall_s = 41.0;
+  EXPECT_FALSE(*figure(lb::extract_bench_figures(slow), "run_default_s")->met);
+  // A run.json of an older run (no split) leaves the split empty; no run.json object throws.
+  const lb::ScenarioRunCost old_run =
+      lb::with_run_info(run_cost("following", 1.0, 1.0), R"({"sim_time_s": 3})", "run.json");
+  EXPECT_TRUE(old_run.stage_s.empty());
+  EXPECT_DOUBLE_EQ(*old_run.sim_s, 3.0);
+  EXPECT_THROW(lb::with_run_info({}, "[1]", "run.json"), lb::RuntimeError);
+  EXPECT_THROW(lb::with_run_info({}, "", "run.json"), lb::RuntimeError);
+}
+
 TEST(BenchReport, JsonHasNumericKeysAndExtras) {
   const lb::BenchFigures f = lb::extract_bench_figures(all_inputs());
   const auto j =
@@ -170,7 +212,7 @@ TEST(BenchReport, AbsentSuitesAndErrorsAreMissingNotZero) {
   const lb::BenchFigures f = lb::extract_bench_figures(in);
   EXPECT_TRUE(f.figures.empty());
   EXPECT_EQ(figure(f, "geometric_hz"), nullptr);
-  EXPECT_EQ(f.missing.size(), 16u);  // every headline figure, no FCNN stages
+  EXPECT_EQ(f.missing.size(), 17u);  // every headline figure, no FCNN stages
   const lb::BenchSuite empty = lb::parse_benchmark_json(R"({"benchmarks": []})", "e");
   EXPECT_TRUE(empty.entries.empty());
 }

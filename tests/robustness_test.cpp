@@ -143,6 +143,23 @@ TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
   EXPECT_EQ(timings.rfind("frame,detector,stage,ms\n", 0), 0u) << timings.substr(0, 200);
   EXPECT_NE(timings.find("\n0,geometric,total,"), std::string::npos);
   EXPECT_NE(timings.find("\n0,fcnn,total,"), std::string::npos);
+  // run.json splits the run's wall time by stage (`lidarbench bench` prints it); the stages
+  // after setup are disjoint parts of wall_s.
+  const nlohmann::json info = json_of(d0 / "run.json");
+  const nlohmann::json& split = info["stage_wall_s"];
+  double parts_s = 0.0;
+  for (const char* stage : {"traffic", "lidar", "gnss", "evaluation", "writing"}) {
+    ASSERT_TRUE(split[stage].is_number()) << stage;
+    EXPECT_GE(split[stage].get<double>(), 0.0) << stage;
+    parts_s += split[stage].get<double>();
+  }
+  EXPECT_GT(split["setup"].get<double>(), 0.0);
+  ASSERT_EQ(split["detectors"].size(), 2u);
+  for (const char* name : {"geometric", "fcnn"}) {
+    EXPECT_GT(split["detectors"][name].get<double>(), 0.0) << name;
+    parts_s += split["detectors"][name].get<double>();
+  }
+  EXPECT_LE(parts_s, info["wall_s"].get<double>() + 1e-3);
 }
 
 // Starts lidarbench in the background; the caller signals and reaps it.

@@ -220,6 +220,22 @@ const BenchEntry* find_bench(const BenchSuite& suite, const std::string& name) {
   return nullptr;
 }
 
+ScenarioRunCost with_run_info(ScenarioRunCost cost, const std::string& run_json_text,
+                              const std::string& source) {
+  const json j = json::parse(run_json_text, nullptr, false);
+  if (!j.is_object()) throw RuntimeError(source + ": not a JSON object");
+  if (j.contains("sim_time_s") && j["sim_time_s"].is_number())
+    cost.sim_s = j["sim_time_s"].get<double>();
+  if (!j.contains("stage_wall_s") || !j["stage_wall_s"].is_object()) return cost;
+  for (const auto& [stage, v] : j["stage_wall_s"].items()) {
+    if (v.is_number()) cost.stage_s[stage] = v.get<double>();
+    if (stage == "detectors" && v.is_object())
+      for (const auto& [name, t] : v.items())
+        if (t.is_number()) cost.stage_s["detector:" + name] = t.get<double>();
+  }
+  return cost;
+}
+
 BenchFigures extract_bench_figures(const BenchInputs& in) {
   BenchFigures out;
   FigureSink k{out};
@@ -229,11 +245,21 @@ BenchFigures extract_bench_figures(const BenchInputs& in) {
   const auto rtf = counter(in.sim, "BM_SimNoDetectors", "sim_realtime_factor");
   k.add(out.figures, fig("sim_realtime_factor", "x", "SUMO+LiDAR+GNSS sim s / wall s, 1 core"),
         rtf);
-  std::optional<double> wall, rss;
-  if (in.run) wall = in.run->wall_s, rss = in.run->peak_rss_mib;
+  std::optional<double> wall, rss, sim;
+  if (in.run) wall = in.run->wall_s, rss = in.run->peak_rss_mib, sim = in.run->sim_s;
   const std::string scen = in.run ? in.run->scenario : "default";
-  k.add(out.figures,
-        target(fig("run_default_s", "s", "`run " + scen + "` wall"), 300.0, true, wall), wall);
+  // Issue 20: faster than real time, i.e. under the simulated duration (300 s when unknown).
+  k.add(
+      out.figures,
+      target(fig("run_default_s", "s", "`run " + scen + "` wall"), sim ? *sim : 300.0, true, wall),
+      wall);
+  k.add(out.figures, fig("run_default_sim_s", "s", "simulated duration of that run"), sim);
+  if (in.run)
+    for (const auto& [stage, t_s] : in.run->stage_s) {
+      BenchFigure g = fig(stage, "s", "wall of the default run's " + stage);
+      g.value = t_s;
+      out.run_stages.push_back(std::move(g));
+    }
   k.add(out.figures, target(fig("peak_rss_mib", "MiB", "peak RSS of that run"), 1536.0, true, rss),
         rss);
   return out;
@@ -254,6 +280,8 @@ std::string format_bench_table(const BenchFigures& f) {
   for (const BenchFigure& g : f.figures) row(g);
   if (!f.fcnn_stages.empty()) out += "FCNN per-stage split:\n";
   for (const BenchFigure& g : f.fcnn_stages) row(g);
+  if (!f.run_stages.empty()) out += "Default run wall split:\n";
+  for (const BenchFigure& g : f.run_stages) row(g);
   for (const std::string& m : f.missing) out += "missing: " + m + "\n";
   return out;
 }
@@ -263,6 +291,9 @@ std::string bench_figures_json(const BenchFigures& f,
   json j = json::object();
   for (const BenchFigure& g : f.figures) j[g.key] = g.value;
   for (const BenchFigure& g : f.fcnn_stages) j[g.key] = g.value;
+  json split = json::object();
+  for (const BenchFigure& g : f.run_stages) split[g.key] = g.value;
+  if (!f.run_stages.empty()) j["run_default_stage_s"] = split;
   json targets = json::object();
   for (const BenchFigure& g : f.figures)
     if (g.met) targets[g.key] = {{"target", g.target}, {"met", *g.met}};

@@ -139,7 +139,10 @@ void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorSta
   // 3. ... and every detector's obstacles.
   FrameDetections done;
   for (Entry& e : detectors_) {
+    const auto t0 = std::chrono::steady_clock::now();
     eval::DetectorFrame d = restore_or_run(e, frame);
+    detector_wall_s_[e.name] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     record(e, frame, d);
     d.track_ids = e.track_ids;
     ef.detections[e.name] = std::move(d);

@@ -11,6 +11,7 @@
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/scenario.hpp>
 #include <lb/sim/track_roi.hpp>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,8 @@ class DetectionStage {
   void finish(const std::string& config_text);
   std::size_t failed_frames() const { return failed_frames_; }
   std::size_t restored_frames() const { return restored_.frames.size(); }
+  // Wall time each detector spent in this process so far [s] (restored frames cost none).
+  const std::map<std::string, double>& detector_wall_s() const { return detector_wall_s_; }
 
  private:
   struct Entry {
@@ -78,6 +81,7 @@ class DetectionStage {
   std::vector<eval::BevSnapshot> snapshots_;
   std::vector<std::string> snapshot_phases_;
   std::size_t failed_frames_ = 0;
+  std::map<std::string, double> detector_wall_s_;
   RestoredCheckpoint restored_;
   std::unique_ptr<CheckpointWriter> checkpoint_;
 };

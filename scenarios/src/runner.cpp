@@ -30,6 +30,20 @@ namespace {
 
 constexpr double kSwapHysteresis_m = 1.0;  // a gap sign must hold beyond this to count [m]
 
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Runs f() and adds its wall time to `acc_s` [s].
+template <class F>
+void timed(double& acc_s, F&& f) {
+  const Clock::time_point t0 = Clock::now();
+  f();
+  acc_s += seconds_since(t0);
+}
+
 std::string scenario_text(const ScenarioConfig& cfg) {
   std::ifstream in(cfg.file);
   std::stringstream ss;
@@ -111,8 +125,9 @@ class Run {
     }
   }
 
-  RunSummary run() {
-    const auto wall0 = std::chrono::steady_clock::now();
+  // `setup_s`: the wall time of building the run (track, SUMO network, world, detectors) [s].
+  RunSummary run(double setup_s) {
+    const Clock::time_point wall0 = Clock::now();
     record();  // the state after insertion
     history_.push(traffic_->time_s(), traffic_->states());
     if (gnss_) gnss_->update(traffic_->time_s(), traffic_->states());
@@ -127,6 +142,7 @@ class Run {
       progress_.update(traffic_->time_s());
     }
     while (!pending_.empty()) evaluate_next();
+    const Clock::time_point writing0 = Clock::now();
     if (detection_) detection_->flush_checkpoint();
     progress_.finish();
     trajectories_.commit();
@@ -147,7 +163,8 @@ class Run {
     s.lidar_frames = frames_;
     s.interrupted = interrupted;
     s.resumed_frames = detection_ ? static_cast<int>(detection_->restored_frames()) : 0;
-    s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    s.wall_s = seconds_since(wall0);
+    s.stage_wall = stage_wall(setup_s, seconds_since(writing0));
     folder_.update_info({{"sim_time_s", s.sim_time_s},
                          {"ticks", s.ticks},
                          {"order_swaps", s.order_swaps},
@@ -155,6 +172,7 @@ class Run {
                          {"lidar_frames", s.lidar_frames},
                          {"failed_detector_frames", detection_ ? detection_->failed_frames() : 0},
                          {"wall_s", s.wall_s},
+                         {"stage_wall_s", stage_wall_json(s.stage_wall)},
                          {"interrupted", interrupted},
                          {"resumed_frames", s.resumed_frames}});
     if (!interrupted) {
@@ -166,23 +184,31 @@ class Run {
 
  private:
   void tick() {
-    // 1. SUMO step: every actor's exact state at the new time.
-    traffic_->step();
-    ++ticks_;
-    record();
-    // 2. World poses: the history the sensors interpolate from.
-    history_.push(traffic_->time_s(), traffic_->states());
+    timed(wall_.traffic_s, [&] {
+      // 1. SUMO step: every actor's exact state at the new time.
+      traffic_->step();
+      ++ticks_;
+      record();
+      // 2. World poses: the history the sensors interpolate from.
+      history_.push(traffic_->time_s(), traffic_->states());
+    });
     // 3. Sensors: GNSS every tick; LiDAR sweeps whose end has been simulated.
-    if (gnss_) gnss_->update(traffic_->time_s(), traffic_->states());
+    if (gnss_) timed(wall_.gnss_s, [&] { gnss_->update(traffic_->time_s(), traffic_->states()); });
     if (!lidar_) return;
-    for (LidarFrame& frame : lidar_->poll(traffic_->time_s(), history_))
-      pending_.push_back(std::move(frame));
+    timed(wall_.lidar_s, [&] {
+      for (LidarFrame& frame : lidar_->poll(traffic_->time_s(), history_))
+        pending_.push_back(std::move(frame));
+    });
     // 4-5. Detectors and evaluation, once the RTK epochs around the frame's end have arrived.
     while (!pending_.empty() && pending_.front().t_end_s + rtk_lag_s_ <= traffic_->time_s() + 1e-9)
       evaluate_next();
   }
 
   void evaluate_next() {
+    timed(detect_and_evaluate_s_, [&] { detect_and_evaluate(); });
+  }
+
+  void detect_and_evaluate() {
     const LidarFrame& frame = pending_.front();
     const std::vector<ActorState> actors = history_.at(frame.t_end_s);
     const std::string phase =
@@ -195,6 +221,23 @@ class Run {
   }
 
   std::string config_text() const { return scenario_text(cfg_); }
+
+  // The split of the run's wall time; evaluation is the detection stage less its detectors.
+  RunStageWall stage_wall(double setup_s, double writing_s) const {
+    RunStageWall w = wall_;
+    w.setup_s = setup_s;
+    w.writing_s = writing_s;
+    w.evaluation_s = detect_and_evaluate_s_;
+    if (detection_) w.detectors_s = detection_->detector_wall_s();
+    for (const auto& [name, t_s] : w.detectors_s) w.evaluation_s -= t_s;
+    return w;
+  }
+
+  static nlohmann::json stage_wall_json(const RunStageWall& w) {
+    return {{"setup", w.setup_s},    {"traffic", w.traffic_s},     {"lidar", w.lidar_s},
+            {"gnss", w.gnss_s},      {"detectors", w.detectors_s}, {"evaluation", w.evaluation_s},
+            {"writing", w.writing_s}};
+  }
 
   void record() {
     const double t = traffic_->time_s();
@@ -234,6 +277,8 @@ class Run {
   int ticks_ = 0;
   double last_gap_m_ = 0.0;  // the last gap beyond the hysteresis (0: none yet)
   int order_swaps_ = 0;
+  RunStageWall wall_;                   // traffic, LiDAR and GNSS as the ticks go
+  double detect_and_evaluate_s_ = 0.0;  // the detection stage, detectors included [s]
 };
 
 }  // namespace
@@ -252,8 +297,9 @@ RunSummary run_scenario(const ScenarioConfig& cfg, const RunOptions& options) {
   remove_stale_temporaries(opt.out_dir);  // what a killed or crashed attempt left open
   if (opt.threads > 0) set_fcnn_threads(opt.threads);
   try {
+    const Clock::time_point setup0 = Clock::now();
     Run run(cfg, opt, hash, std::move(restored));
-    return run.run();
+    return run.run(seconds_since(setup0));
   } catch (const ConfigError&) {
     throw;
   } catch (const InterruptedError&) {

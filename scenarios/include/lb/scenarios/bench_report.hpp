@@ -39,10 +39,19 @@ const BenchEntry* find_bench(const BenchSuite& suite, const std::string& name);
 
 // What one child run of `lidarbench run` cost.
 struct ScenarioRunCost {
-  std::string scenario;       // scenario name, e.g. "monza_serraglio_parabolica"
-  double wall_s = 0.0;        // wall time of the child process [s]
-  double peak_rss_mib = 0.0;  // the child's maximum resident set size [MiB]
+  std::string scenario;         // scenario name, e.g. "monza_serraglio_parabolica"
+  double wall_s = 0.0;          // wall time of the child process [s]
+  double peak_rss_mib = 0.0;    // the child's maximum resident set size [MiB]
+  std::optional<double> sim_s;  // simulated duration (run.json sim_time_s) [s]
+  // Where the wall time went (run.json stage_wall_s): setup, traffic, lidar, gnss,
+  // detector:NAME for each detector, evaluation, writing [s].
+  std::map<std::string, double> stage_s;
 };
+
+// `cost` with sim_s and stage_s from the text of the run's run.json. Throws RuntimeError
+// naming `source` when the text is not a JSON object.
+ScenarioRunCost with_run_info(ScenarioRunCost cost, const std::string& run_json_text,
+                              const std::string& source);
 
 // The suites' outputs; a suite not run stays empty and its figures are left out.
 struct BenchInputs {
@@ -66,6 +75,7 @@ struct BenchFigure {
 struct BenchFigures {
   std::vector<BenchFigure> figures;      // headline figures and ratios, table order
   std::vector<BenchFigure> fcnn_stages;  // per-stage FCNN split (fcnn_<variant>_<stage>_ms)
+  std::vector<BenchFigure> run_stages;   // the default run's wall split (key: the stage)
   std::vector<std::string> missing;      // figures whose benchmark was absent or errored
 };
 

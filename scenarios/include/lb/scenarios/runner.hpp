@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <lb/scenarios/scenario.hpp>
+#include <map>
 #include <string>
 
 namespace lb {
@@ -28,6 +29,18 @@ struct RunOptions {
   std::function<void(double)> on_tick;
 };
 
+// Where a run's wall time went [s] (run.json "stage_wall_s", `lidarbench bench`'s split; a
+// wall-clock figure, so it is not part of the deterministic outputs).
+struct RunStageWall {
+  double setup_s = 0.0;                       // track, SUMO network, world scene, detectors
+  double traffic_s = 0.0;                     // SUMO steps, trajectories, phases, pose history
+  double lidar_s = 0.0;                       // the LiDAR sweeps (ray casting, frame files)
+  double gnss_s = 0.0;                        // the RTK receivers
+  std::map<std::string, double> detectors_s;  // each detector's detect() calls
+  double evaluation_s = 0.0;                  // ground truth, association, metrics per frame
+  double writing_s = 0.0;                     // results, report and bag after the last tick
+};
+
 struct RunSummary {
   std::filesystem::path out_dir;
   double sim_time_s = 0.0;
@@ -38,6 +51,7 @@ struct RunSummary {
   double wall_s = 0.0;
   bool interrupted = false;
   int resumed_frames = 0;  // frames whose detections came from the checkpoint
+  RunStageWall stage_wall;
 };
 
 // Throws RuntimeError (a library, the disk, SUMO) after marking run.json "failed" with the

@@ -52,7 +52,9 @@ void add_eval_command(CLI::App& root) {
   c->add_option("--name", a->name, "detector name in the results (default mine)");
   c->add_option("--format", a->format, "kitti (default), csv or mcap (a ROS 2 bag: --topic)");
   c->add_option("--topic", a->topic,
-                "mcap: the visualization_msgs/msg/MarkerArray topic of CUBE boxes (docs/ros2.md)");
+                "mcap: the topic of Autoware's DetectedObjects (autoware_perception_msgs, "
+                "autoware_auto_perception_msgs, tier4 ...WithFeature) or of MarkerArray CUBE "
+                "boxes (docs/ros2.md)");
   c->add_option("--out", a->out, "output folder (default RUN_DIR/offline/NAME)");
   c->callback([a] { run_eval(*a); });
 }

@@ -1,7 +1,8 @@
 // The run folder as a ROS 2 bag (scenarios/include/lb/scenarios/mcap_export.hpp): a 1 s run
 // with outputs.mcap writes run.mcap; every channel and message count is checked against the run
-// folder, the export is byte-identical, the clouds equal the PCD frames, and `detect --topic`
-// on the bag gives the detections the frames give.
+// folder (and by Foxglove's readers, the DetectedObjects box by box), the export is
+// byte-identical, the clouds equal the PCD frames, and `detect --topic` on the bag gives the
+// detections the frames give.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,7 +18,9 @@
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <lb/sensors/ros2_msgs.hpp>
+#include <lb/sensors/ros2_objects.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "test_util.hpp"
@@ -98,6 +101,7 @@ TEST_F(McapExport, RunWritesABagWithEveryChannel) {
       {"/tf_static", 1},
       {"/perception/ground_truth/markers", rf.frames.size()},
       {"/perception/geometric/markers", rf.frames.size()},
+      {"/perception/geometric/objects", rf.frames.size()},
       {"/sensing/gnss/ego/nav_sat_fix", in_gnss("ego")},
       {"/sensing/gnss/van/nav_sat_fix", in_gnss("van")}};
   if (matched) expected["/perception/geometric/target_error"] = matched;
@@ -113,6 +117,7 @@ TEST_F(McapExport, RunWritesABagWithEveryChannel) {
   EXPECT_EQ(types[lb::kMcapCloudTopic], "sensor_msgs/msg/PointCloud2");
   EXPECT_EQ(types["/tf"], "tf2_msgs/msg/TFMessage");
   EXPECT_EQ(types["/perception/geometric/markers"], "visualization_msgs/msg/MarkerArray");
+  EXPECT_EQ(types["/perception/geometric/objects"], "autoware_perception_msgs/msg/DetectedObjects");
   EXPECT_EQ(types["/sensing/gnss/van/nav_sat_fix"], "sensor_msgs/msg/NavSatFix");
   // Summary: statistics and chunk indexes agree with what was read.
   ASSERT_TRUE(f.statistics);
@@ -152,6 +157,25 @@ TEST_F(McapExport, FoxglovesReadersDecodeEveryMessage) {
     EXPECT_EQ(t["encoding"], "cdr") << topic;
   }
   EXPECT_EQ(counts, counts_by_topic(f));
+  // The DetectedObjects: as many objects as lidarbench's decoder reads, the first one's box.
+  const std::string objects = "/perception/geometric/objects";
+  std::size_t n = 0;
+  std::optional<ros2::DetectedObject> first;
+  for (const lb::McapMessage& m : f.messages) {
+    if (f.channels.at(m.channel_id).topic != objects) continue;
+    const ros2::DetectedObjects d = ros2::decode_detected_objects(m.data);
+    n += d.objects.size();
+    if (!first && !d.objects.empty()) first = d.objects[0];
+  }
+  ASSERT_TRUE(first);
+  const nlohmann::json& o = j["topics"][objects];
+  EXPECT_EQ(o["objects"].get<std::size_t>(), n);
+  const ros2::Vector3& p = first->kinematics.position;
+  EXPECT_EQ(o["first_object"]["position"], nlohmann::json({p.x, p.y, p.z}));
+  const ros2::Vector3& d = first->shape.dimensions;
+  EXPECT_EQ(o["first_object"]["dimensions"], nlohmann::json({d.x, d.y, d.z}));
+  EXPECT_EQ(o["first_object"]["existence_probability"].get<double>(),
+            double(first->existence_probability));
   // A cut-short copy is refused by the same reader: the check can fail.
   const fs::path cut = kDir / "cut.mcap";
   const std::string bytes = lb_test::slurp(kRun / "run.mcap");

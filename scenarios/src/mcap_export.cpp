@@ -68,7 +68,7 @@ std::vector<BagMessage> small_messages(const fs::path& dir, const RunFrames& rf)
   all.push_back(detail::tf_static_message(rf.mount));
   add(detail::tf_messages(dir / "trajectories.csv", rf.ego));
   add(detail::ground_truth_markers(rf));
-  add(detail::detector_markers(dir, rf));
+  add(detail::detector_messages(dir, rf));
   add(detail::gnss_fixes(dir / "gnss.csv", rf.ego));
   add(detail::target_errors(dir / "per_frame.csv"));
   // By log time; ties keep the order above (stable), so the file is the same every time.

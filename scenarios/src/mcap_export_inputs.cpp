@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "csv_table.hpp"
+#include "offline_eval_objects.hpp"
 
 namespace lb::detail {
 namespace fs = std::filesystem;
@@ -83,6 +84,11 @@ std::map<std::uint64_t, std::vector<Obstacle>> read_jsonl(const fs::path& file) 
       o.height_m = s[2];
       field = "yaw";
       if (!j.at("yaw").is_null()) o.yaw_rad = j.at("yaw").get<double>();
+      field = "class";  // class and confidence: optional (older runs)
+      if (j.contains("class"))
+        o.cls = object_class_from_string(j["class"].get<std::string>()).value_or(o.cls);
+      field = "confidence";
+      if (j.contains("confidence")) o.confidence = j["confidence"].get<double>();
       by_frame[frame].push_back(o);
     } catch (const ConfigError&) {
       throw;
@@ -162,7 +168,7 @@ std::vector<BagMessage> ground_truth_markers(const RunFrames& rf) {
   return out;
 }
 
-std::vector<BagMessage> detector_markers(const fs::path& run_dir, const RunFrames& rf) {
+std::vector<BagMessage> detector_messages(const fs::path& run_dir, const RunFrames& rf) {
   std::vector<fs::path> files;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(run_dir / "detections", ec))
@@ -171,19 +177,25 @@ std::vector<BagMessage> detector_markers(const fs::path& run_dir, const RunFrame
   std::vector<BagMessage> out;
   for (std::size_t k = 0; k < files.size(); ++k) {
     const std::string name = files[k].stem().string();
-    const std::string topic = "/perception/" + ros_token(name) + "/markers";
+    const std::string topic = "/perception/" + ros_token(name);
     const auto by_frame = read_jsonl(files[k]);
-    for (const eval::EvalFrame& f : rf.frames) {
+    for (std::size_t i = 0; i < rf.frames.size(); ++i) {
+      const eval::EvalFrame& f = rf.frames[i];
       const ros2::Header h = header(f.t_s, kMcapLidarFrame);
       ros2::MarkerArray a = cleared(h, name);
+      // As Autoware's detectors publish: base_link, stamped with the cloud (the sweep start).
+      ros2::DetectedObjects objects{header(rf.sweeps[i].t_start_s, kMcapBaseFrame), {}};
       const auto it = by_frame.find(f.frame);
       if (it != by_frame.end())
-        for (std::size_t i = 0; i < it->second.size(); ++i) {
-          const Obstacle& o = it->second[i];
+        for (std::size_t j = 0; j < it->second.size(); ++j) {
+          const Obstacle& o = it->second[j];
           const Box3 b{o.centre, o.length_m, o.width_m, o.height_m, o.yaw_rad.value_or(0.0)};
-          a.markers.push_back(cube(h, name, static_cast<int>(i), b, palette(k)));
+          a.markers.push_back(cube(h, name, static_cast<int>(j), b, palette(k)));
+          objects.objects.push_back(detected_object_of(o, rf.mount.T_vehicle_sensor));
         }
-      out.push_back(message(f.t_s, topic, ros2::marker_array_type, ros2::encode(a)));
+      out.push_back(message(f.t_s, topic + "/markers", ros2::marker_array_type, ros2::encode(a)));
+      out.push_back(
+          message(f.t_s, topic + "/objects", ros2::detected_objects_type, ros2::encode(objects)));
     }
   }
   return out;

@@ -29,9 +29,12 @@ std::vector<BagMessage> tf_messages(const std::filesystem::path& file, const std
 BagMessage tf_static_message(const SensorMount& mount);
 // /perception/ground_truth/markers: per frame DELETEALL, then a CUBE per actor (sensor frame).
 std::vector<BagMessage> ground_truth_markers(const RunFrames& rf);
-// /perception/NAME/markers from every detections/NAME.jsonl (sorted by name); each frame of the
-// run gets a message, empty frames only their DELETEALL.
-std::vector<BagMessage> detector_markers(const std::filesystem::path& run_dir, const RunFrames& rf);
+// From every detections/NAME.jsonl (sorted by name), for each frame of the run:
+// /perception/NAME/markers (sensor frame; empty frames only their DELETEALL) and
+// /perception/NAME/objects (autoware_perception_msgs/msg/DetectedObjects in base_link, stamped
+// at the sweep start as Autoware's detectors stamp theirs), both logged at the sweep end.
+std::vector<BagMessage> detector_messages(const std::filesystem::path& run_dir,
+                                          const RunFrames& rf);
 // /sensing/gnss/VEHICLE/nav_sat_fix from gnss.csv (logged at the output time, stamped at the
 // epoch). None when the file is absent.
 std::vector<BagMessage> gnss_fixes(const std::filesystem::path& file, const std::string& ego);

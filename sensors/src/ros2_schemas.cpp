@@ -3,6 +3,7 @@
 // "MSG: pkg/Type", as rosbag2_storage_mcap writes them. Definitions of ROS 2 Humble without the
 // comments; constants kept (Foxglove shows them).
 #include <lb/sensors/ros2_msgs.hpp>
+#include <lb/sensors/ros2_objects.hpp>
 #include <map>
 
 namespace lb::ros2 {
@@ -58,6 +59,39 @@ const std::map<std::string, std::string>& definitions() {
        "UVCoordinate[] uv_coordinates\nstring text\nstring mesh_resource\n"
        "MeshFile mesh_file\nbool mesh_use_embedded_materials\n"},
       {"visualization_msgs/MarkerArray", "Marker[] markers\n"},
+      // Autoware (autowarefoundation/autoware_msgs, autoware_perception_msgs/msg/*.msg).
+      {"geometry_msgs/Point32", "float32 x\nfloat32 y\nfloat32 z\n"},
+      {"geometry_msgs/Polygon", "Point32[] points\n"},
+      {"geometry_msgs/Twist", "Vector3  linear\nVector3  angular\n"},
+      {"geometry_msgs/PoseWithCovariance", "Pose pose\nfloat64[36] covariance\n"},
+      {"geometry_msgs/TwistWithCovariance", "Twist twist\nfloat64[36] covariance\n"},
+      {"autoware_perception_msgs/ObjectClassification",
+       "uint8 UNKNOWN = 0\nuint8 CAR = 1\nuint8 TRUCK = 2\nuint8 BUS = 3\nuint8 TRAILER = 4\n"
+       "uint8 MOTORCYCLE = 5\nuint8 BICYCLE = 6\nuint8 PEDESTRIAN = 7\nuint8 ANIMAL = 8\n"
+       "uint8 HAZARD = 9\nuint8 OVER_DRIVABLE = 10\nuint8 UNDER_DRIVABLE = 11\n"
+       "uint8 label\nfloat32 probability\n"},
+      {"autoware_perception_msgs/DetectedObjectKinematics",
+       "uint8 UNAVAILABLE=0\nuint8 SIGN_UNKNOWN=1\nuint8 AVAILABLE=2\n"
+       "geometry_msgs/PoseWithCovariance pose_with_covariance\nbool has_position_covariance\n"
+       "uint8 orientation_availability\ngeometry_msgs/TwistWithCovariance twist_with_covariance\n"
+       "bool has_twist\nbool has_twist_covariance\n"},
+      {"autoware_perception_msgs/Shape",
+       "uint8 BOUNDING_BOX=0\nuint8 CYLINDER=1\nuint8 POLYGON=2\nuint8 type\n"
+       "geometry_msgs/Polygon footprint\ngeometry_msgs/Vector3 dimensions\n"},
+      {"autoware_perception_msgs/DetectedObject",
+       "float32 existence_probability\nObjectClassification[] classification\n"
+       "DetectedObjectKinematics kinematics\nShape shape\n"},
+      {"autoware_perception_msgs/DetectedObjects",
+       "std_msgs/Header header\nDetectedObject[] objects\n"},
+      // tier4/tier4_autoware_msgs, tier4_perception_msgs/msg/object_recognition/*.msg.
+      {"sensor_msgs/RegionOfInterest",
+       "uint32 x_offset\nuint32 y_offset\nuint32 height\nuint32 width\nbool do_rectify\n"},
+      {"tier4_perception_msgs/Feature",
+       "sensor_msgs/PointCloud2 cluster\nsensor_msgs/RegionOfInterest roi\n"},
+      {"tier4_perception_msgs/DetectedObjectWithFeature",
+       "autoware_perception_msgs/DetectedObject object\nFeature feature\n"},
+      {"tier4_perception_msgs/DetectedObjectsWithFeature",
+       "std_msgs/Header header\nDetectedObjectWithFeature[] feature_objects\n"},
   };
   return d;
 }
@@ -101,6 +135,44 @@ MessageType nav_sat_fix_type() {
 MessageType vector3_stamped_type() {
   return compose("geometry_msgs", "Vector3Stamped",
                  {"std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/Vector3"});
+}
+
+namespace {
+
+// The DetectedObject's dependencies in depth-first order of first use.
+const std::vector<std::string>& detected_object_deps() {
+  static const std::vector<std::string> d = {"autoware_perception_msgs/DetectedObject",
+                                             "autoware_perception_msgs/ObjectClassification",
+                                             "autoware_perception_msgs/DetectedObjectKinematics",
+                                             "geometry_msgs/PoseWithCovariance",
+                                             "geometry_msgs/Pose",
+                                             "geometry_msgs/Point",
+                                             "geometry_msgs/Quaternion",
+                                             "geometry_msgs/TwistWithCovariance",
+                                             "geometry_msgs/Twist",
+                                             "geometry_msgs/Vector3",
+                                             "autoware_perception_msgs/Shape",
+                                             "geometry_msgs/Polygon",
+                                             "geometry_msgs/Point32"};
+  return d;
+}
+
+}  // namespace
+
+MessageType detected_objects_type() {
+  std::vector<std::string> deps = {"std_msgs/Header", "builtin_interfaces/Time"};
+  deps.insert(deps.end(), detected_object_deps().begin(), detected_object_deps().end());
+  return compose("autoware_perception_msgs", "DetectedObjects", deps);
+}
+
+MessageType detected_objects_with_feature_type() {
+  std::vector<std::string> deps = {"std_msgs/Header", "builtin_interfaces/Time",
+                                   "tier4_perception_msgs/DetectedObjectWithFeature"};
+  deps.insert(deps.end(), detected_object_deps().begin(), detected_object_deps().end());
+  for (const char* d : {"tier4_perception_msgs/Feature", "sensor_msgs/PointCloud2",
+                        "sensor_msgs/PointField", "sensor_msgs/RegionOfInterest"})
+    deps.emplace_back(d);
+  return compose("tier4_perception_msgs", "DetectedObjectsWithFeature", deps);
 }
 
 }  // namespace lb::ros2

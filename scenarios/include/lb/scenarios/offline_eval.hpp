@@ -23,10 +23,14 @@ namespace lb {
 //   yaw about +z from +x [rad], "nan" = unknown; truncated .. bbox ignored; score 0..1).
 // kCsv: one file, header frame,id,x_m,y_m,z_m,length_m,width_m,height_m,yaw_rad,class,confidence
 //   (box centre in the sensor frame; empty yaw = unknown, empty confidence = 1).
-// kMcap: a ROS 2 bag; the visualization_msgs/msg/MarkerArray messages of one topic, CUBE markers
-//   (action ADD) as boxes (pose = centre and yaw, scale = length width height) in the LiDAR frame
-//   (or base_link: moved by the run's mount), each message the frame whose sweep end or start
-//   is its header stamp (within 1 ms): what `lidarbench export mcap` writes (docs/ros2.md).
+// kMcap: a ROS 2 bag; the messages of one topic, by the channel's schema name: Autoware's
+//   autoware_perception_msgs/msg/DetectedObjects (also autoware_auto_perception_msgs', and
+//   tier4_perception_msgs/msg/DetectedObjectsWithFeature), each object a box (pose position,
+//   yaw, dimensions or the footprint's extent, existence_probability, the most probable class),
+//   or visualization_msgs/msg/MarkerArray CUBE markers (action ADD; pose = centre and yaw,
+//   scale = length width height). In the LiDAR frame or base_link (moved by the run's mount);
+//   each message the frame whose sweep start (DetectedObjects: Autoware stamps the cloud's
+//   stamp) or end (MarkerArray) is its header stamp, within 1 ms (docs/ros2.md).
 enum class DetectionsFormat { kKitti, kCsv, kMcap };
 const char* to_string(DetectionsFormat f);
 std::optional<DetectionsFormat> detections_format_from_string(const std::string& s);
@@ -80,15 +84,15 @@ struct RunFrames {
 RunFrames load_run_frames(const std::filesystem::path& run_dir);
 
 // kMcap detections of `topic` matched to the run's frames. ConfigError naming the bag and the
-// field (--topic, a message) for a missing topic, another type, an unknown frame id or a stamp
-// that is no frame of the run.
+// field (--topic, a message) for a missing topic, another type (the supported ones named), a
+// truncated message, an unusable box, an unknown frame id or a stamp that is no frame of the run.
 ExternalDetections read_mcap_detections(const std::filesystem::path& bag, const std::string& topic,
                                         const RunFrames& rf);
 
 struct OfflineEvalOptions {
   std::filesystem::path run_dir;
   std::filesystem::path detections;  // folder (kitti), file / folder (csv), bag (mcap)
-  std::string topic;                 // mcap: the MarkerArray topic
+  std::string topic;                 // mcap: the topic of DetectedObjects or MarkerArray
   std::string name = "mine";         // detector name in results.json, [A-Za-z0-9_.-]+
   DetectionsFormat format = DetectionsFormat::kKitti;
   std::filesystem::path out_dir;  // "" = run_dir/offline/NAME

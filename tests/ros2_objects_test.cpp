@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <lb/sensors/ros2_objects.hpp>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -196,4 +197,21 @@ TEST(Ros2ObjectSchemas, EveryTypeDefinedOnce) {
   EXPECT_EQ(ros2::detected_objects_with_feature_type().name,
             "tier4_perception_msgs/msg/DetectedObjectsWithFeature");
   EXPECT_EQ(ros2::detected_objects_type().definition.rfind("std_msgs/Header header\n", 0), 0u);
+}
+
+// Seeded byte damage anywhere in a message: decoded or refused, never read out of bounds.
+TEST(Ros2DetectedObjects, DamagedBytesRefusedOrDecoded) {
+  const std::string b = ros2::encode(ros2::DetectedObjects{{{1, 2}, "base_link"}, {full_object()}});
+  std::mt19937 rng(22);
+  std::size_t refused = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::string d = b;
+    for (int k = 0; k < 3; ++k) d[rng() % d.size()] = static_cast<char>(rng() & 0xFF);
+    try {
+      ros2::decode_detected_objects(d);
+    } catch (const std::invalid_argument&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 0u);  // some damage hits a length or the encapsulation header
 }

@@ -1,31 +1,49 @@
-# The paper's run: from the Lesmo 2 exit through Serraglio, Ascari and Parabolica, with plain
-# following, the ego overtaking the van (swap 1), the ego leading, the van overtaking the ego
-# (swap 2), and the ego following the van through Parabolica.
+# The paper's run (the default `lidarbench run`), rebuilt from the text: docs/paper.md gives each
+# choice with the paper's section or marks it as an assumption. From the start of Serraglio to
+# the Parabolica exit; the two vehicles drive laterally offset, one lane apart, except in the
+# paper's in-line window (t in [100, 130] s), and swap order twice before it:
+#   0-20 s    the ego follows the van staggered, one lane to its left (the van ahead-right)
+#   20 s      swap 1: the ego passes the van on its left
+#   then      the ego leads, the van follows it staggered (behind-right)
+#   55 s      swap 2: the van passes the ego on its right
+#   then      the ego follows the van staggered
+#   100 s     the ego moves into the van's lane behind it: in line, the paper's vehicle following
+#   130 s     the ego moves one lane right of the van and follows it staggered (the van
+#             ahead-left) through Ascari's exit, the back straight and Parabolica
 name: monza_serraglio_parabolica
 track: monza
 start: {section: Serraglio}
-duration_s: 195
+duration_s: 240
 step_s: 0.05
 seed: 2024
 ego: ego
 target: van
 vehicles:
+  # The 6 kW quadricycle (Sec. V): a light quadricycle's 45 km/h at most (assumption).
   - name: ego
     type: quadricycle
-    start: {offset_m: 0, lane: 0, speed_mps: 14}
+    max_speed_mps: 12.5
+    start: {offset_m: 0, lane: 2, speed_mps: 11}
+    gnss: {rate_hz: 20}  # the ego's pose at 20 Hz (Sec. V)
     behaviours:
-      - {at: {t_s: 0}, do: follow, target: van, time_gap_s: 1.5}
-      - {at: {t_s: 22}, do: overtake, target: van, side: left, speed_delta_mps: 6, clearance_m: 12,
-         speed_mps: 13.5}
-      - {at: {s_m: 4400}, do: let_overtake, target: van, speed_mps: 11}
-      - {at: {gap_above_m: 15}, do: follow, target: van, time_gap_s: 1.5}
+      - {at: {t_s: 0}, do: follow, target: van, time_gap_s: 1.5, lane: 2}
+      - {at: {t_s: 20}, do: cruise, speed_mps: 12.5, lane: 2}
+      - {at: {gap_below_m: -10}, target: van, do: cruise, speed_mps: 11, lane: 2}
+      - {at: {gap_above_m: 10}, target: van, do: follow, time_gap_s: 1.5, lane: 2}
+      - {at: {t_s: 100}, do: follow, target: van, time_gap_s: 1.5}
+      - {at: {t_s: 130}, do: follow, target: van, time_gap_s: 1.5, lane: 0}
+  # The target: a commercial van, 5 m x 2 m (Sec. VI); its RTK antenna at the default lever arm,
+  # 1.2 m ahead of the back on the roof's centreline (Sec. V, VI; docs/gnss.md).
   - name: van
     type: van
-    start: {offset_m: 30, lane: 0, speed_mps: 14}
+    start: {offset_m: 20.2, lane: 1, speed_mps: 11}  # 1.5 s x 11 m/s between the bumpers
     behaviours:
-      - {at: {t_s: 0}, do: cruise, speed_mps: 13}
-      - {at: {s_m: 4300}, do: overtake, target: ego, side: left, speed_delta_mps: 6, clearance_m: 12,
-         speed_mps: 14}
+      - {at: {t_s: 0}, do: cruise, speed_mps: 11, lane: 1}
+      - {at: {gap_above_m: 10}, target: ego, do: follow, time_gap_s: 1.5, lane: 1}
+      - {at: {t_s: 55}, do: cruise, speed_mps: 13.5, lane: 1}
+      - {at: {gap_below_m: -10}, target: ego, do: cruise, speed_mps: 11, lane: 1}
+# A 16-beam LiDAR (Sec. I, III): the VLP-16 at its default 10 Hz, on the roof (default mount,
+# 1.8 m up) over the ego's centre (Sec. V).
 sensors:
   lidar: {model: vlp16, rotation_hz: 10, return_mode: strongest}
 # fcnn: the project's trained compact model (docs/models.md), at the grid it was trained on, with
@@ -38,3 +56,6 @@ detectors:
     params: {model: ../models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40,
              box: amodal, objectness_thresh: 0.5, confidence_thresh: 0.5,
              min_height_m: 0.2}
+# results.json `paper_findings` and the report's table of the paper's findings (docs/paper.md).
+evaluation:
+  paper_findings: true

@@ -260,7 +260,8 @@ TEST(AssertionParse, MetricPathsAreCheckedAgainstTheSchema) {
   EXPECT_EQ(metric_error("availability_by_phase.folowing"),
             "s.yaml:1: field 'assertions[0].metric': no metric "
             "'availability_by_phase.folowing': no 'folowing' under 'availability_by_phase' "
-            "(valid: following, leading, none, overtaking, side_by_side)");
+            "(valid: following, leading, none, offset_following, offset_leading, overtaking, "
+            "side_by_side)");
   EXPECT_EQ(metric_error("recall.x"),
             "s.yaml:1: field 'assertions[0].metric': no metric 'recall.x': 'recall' is a "
             "number, it has no 'x'");

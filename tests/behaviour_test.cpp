@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <lb/scenarios/phases.hpp>
+#include <lb/scenarios/track_yaml.hpp>
 #include <lb/sim/behaviour.hpp>
 
 namespace {
@@ -40,6 +41,23 @@ TEST(Behaviour, FollowHoldsTheTimeGap) {
   // Too close: slower than the target.
   cmd = c.update(0.1, {{"me", at(10, 1, 10)}, {"van", at(24, 1, 10)}});
   EXPECT_LT(cmd.speed_mps, 10.0);
+}
+
+// With a lane of its own the follower keeps the gap staggered, one lane beside the target (the
+// paper's laterally offset following, docs/paper.md), whatever lane the target is in.
+TEST(Behaviour, FollowWithALaneHoldsThatLane) {
+  lb::BehaviourStep follow;
+  follow.kind = lb::BehaviourKind::kFollow;
+  follow.target = "van";
+  follow.time_gap_s = 2.0;
+  follow.lane = 0;
+  lb::BehaviourController c("me", {follow}, kLap, 3);
+  auto cmd = c.update(0.0, {{"me", at(0, 0, 10)}, {"van", at(24, 1, 10)}});
+  EXPECT_NEAR(cmd.speed_mps, 10.0, 1e-9);  // the same gap rule as in line
+  EXPECT_EQ(cmd.lane, 0);
+  cmd = c.update(0.1, {{"me", at(4, 0, 10)}, {"van", at(24, 2, 10)}});  // 4 m too close
+  EXPECT_NEAR(cmd.speed_mps, 10.0 - 0.4 * 4.0, 1e-9);
+  EXPECT_EQ(cmd.lane, 0);
 }
 
 TEST(Behaviour, OvertakeRunsPullOutPassPullIn) {
@@ -90,6 +108,37 @@ TEST(Phases, CountsSwapsWithHysteresis) {
   EXPECT_EQ(lb::count_order_swaps({}), 0);
   EXPECT_EQ(lb::count_order_swaps({10, 5, 0.5, -0.5, 0.4, 8}), 0);  // never beyond 1 m behind
   EXPECT_EQ(lb::count_order_swaps({10, 2, -2, -10, -3, 3, 12}), 2);
+}
+
+// The ego at s = 3000 m of Monza, the target `ahead_m` further on, `lanes` lanes to the left
+// (3.3 m each), both on the track's centreline offsets.
+lb::Phase phase_of(double ahead_m, int lanes, double ego_speed, double target_speed) {
+  static const lb::Track track = lb::load_track("monza");
+  auto actor = [&](double s, double lateral, double v) {
+    lb::ActorState a;
+    a.T_world_vehicle.translation().head<2>() = track.point(s, lateral);
+    a.s_m = s;
+    a.speed_mps = v;
+    a.length_m = 4.0;
+    return a;
+  };
+  return lb::classify_phase(track, actor(3000, -3.3, ego_speed),
+                            actor(3000 + ahead_m, -3.3 + 3.3 * lanes, target_speed));
+}
+
+TEST(Phases, InLineOffsetAndPassingAreTold) {
+  EXPECT_EQ(phase_of(20, 0, 11, 11), lb::Phase::kFollowing);
+  EXPECT_EQ(phase_of(-20, 0, 11, 11), lb::Phase::kLeading);
+  // One lane apart at equal speeds: staggered, not an overtake, however close.
+  EXPECT_EQ(phase_of(20, 1, 11, 11), lb::Phase::kOffsetFollowing);
+  EXPECT_EQ(phase_of(-20, 1, 11, 11.5), lb::Phase::kOffsetLeading);
+  EXPECT_EQ(phase_of(60, 1, 12.5, 11), lb::Phase::kOffsetFollowing);  // beyond the window
+  // One passing the other within 40 m: overtaking; bodies overlapping: side by side.
+  EXPECT_EQ(phase_of(20, 1, 12.5, 11), lb::Phase::kOvertaking);
+  EXPECT_EQ(phase_of(-20, 1, 11, 13), lb::Phase::kOvertaking);
+  EXPECT_EQ(phase_of(2, 1, 11, 11), lb::Phase::kSideBySide);
+  EXPECT_STREQ(lb::to_string(lb::Phase::kOffsetFollowing), "offset_following");
+  EXPECT_STREQ(lb::to_string(lb::Phase::kOffsetLeading), "offset_leading");
 }
 
 }  // namespace

@@ -50,10 +50,10 @@ TEST(GnssReceiver, VanLeverArmIsBehindTheCentre) {
   for (const auto& f : fixes) mean += T.inverse() * f.antenna_local_m;
   mean /= static_cast<double>(fixes.size());
   EXPECT_NEAR(mean.x(), -1.3, 0.005);  // 1.2 m ahead of the back of a 5 m van
-  EXPECT_NEAR(mean.y(), 0.3, 0.005);
+  EXPECT_NEAR(mean.y(), 0.0, 0.005);   // 1 m in from either lateral edge of the 2 m van
   EXPECT_NEAR(mean.z(), 2.6, 0.008);
   EXPECT_NEAR(
-      (T.inverse() * fixes.front().true_antenna_local_m - Eigen::Vector3d(-1.3, 0.3, 2.6)).norm(),
+      (T.inverse() * fixes.front().true_antenna_local_m - Eigen::Vector3d(-1.3, 0.0, 2.6)).norm(),
       0.0, 1e-12);
 }
 

@@ -59,8 +59,8 @@ std::string error_of(const std::string& from, const std::string& to) {
 }
 
 TEST(Scenario, ShippedScenariosLoad) {
-  for (const char* f : {"monza_serraglio_parabolica", "following", "overtake_left",
-                        "target_overtakes", "full_lap", "side_by_side"}) {
+  for (const char* f : {"monza_serraglio_parabolica", "monza_inline_following", "following",
+                        "overtake_left", "target_overtakes", "full_lap", "side_by_side"}) {
     const lb::ScenarioConfig c = lb::load_scenario_file(kSrc + "/scenarios/" + f + ".yaml");
     EXPECT_EQ(c.vehicles.size(), 2u) << f;
     EXPECT_GT(c.duration_s, 0) << f;
@@ -139,6 +139,9 @@ TEST(Scenario, ModelPathResolvesOnceFromARelativeScenarioPath) {
     fs::current_path(cwd);
     ASSERT_EQ(c.detectors.size(), 3u);
     EXPECT_EQ(c.detectors[2].params.at("model"), "models/fcnn_compact.onnx");
+    EXPECT_TRUE(c.paper_findings);  // evaluation.paper_findings: the paper's run only
+    EXPECT_FALSE(
+        lb::load_scenario_file(kSrc + "/scenarios/monza_inline_following.yaml").paper_findings);
   } catch (...) {
     fs::current_path(cwd);
     throw;

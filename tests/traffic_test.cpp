@@ -119,17 +119,55 @@ TEST(Traffic, SideBySideIsHeld) {
   EXPECT_GT(beside, 0.95 * late);
 }
 
-TEST(Traffic, PaperScenarioHasExactlyTwoSwapsAndAllPhases) {
-  const auto s = run("monza_serraglio_parabolica.yaml", tmp("paper"));
+// The paper's run as docs/paper.md rebuilds it (traffic only: no LiDAR, no detectors): two
+// swaps, no collision, in line only in the paper's window [100, 130] s (plus the 3 s lane
+// change out of it), laterally offset for most of the run, both sides, the ego never faster
+// than its 12.5 m/s.
+TEST(Traffic, PaperScenarioIsOffsetWithTwoSwapsAndTheInLineWindow) {
+  const fs::path out = tmp("paper");
+  fs::remove_all(out);
+  lb::ScenarioConfig c = lb::load_scenario_file(kScenarios + "monza_serraglio_parabolica.yaml");
+  c.lidar_enabled = false;
+  c.detectors.clear();
+  lb::RunOptions opt;
+  opt.out_dir = out;
+  opt.progress = false;
+  const auto s = lb::run_scenario(c, opt);
   EXPECT_EQ(s.collisions, 0u);
   EXPECT_EQ(s.order_swaps, 2);
-  const std::string phases = slurp(s.out_dir / "phases.csv");
-  for (const char* p : {",following", ",leading", ",overtaking", ",side_by_side"})
-    EXPECT_NE(phases.find(p), std::string::npos) << p;
-  // The run covers Serraglio, Ascari and Parabolica to its exit.
-  const auto traj = read_trajectories(s.out_dir / "trajectories.csv");
+  std::ifstream ph(out / "phases.csv");
+  std::string line;
+  std::getline(ph, line);
+  std::map<std::string, int> count;
+  double first_inline = 1e9, last_inline = -1;
+  int rows = 0;
+  while (std::getline(ph, line)) {
+    const double t = std::stod(line.substr(0, line.find(',')));
+    const std::string p = line.substr(line.find(',') + 1);
+    ++count[p];
+    ++rows;
+    if (p == "following") first_inline = std::min(first_inline, t);
+    if (p == "following") last_inline = std::max(last_inline, t);
+  }
+  EXPECT_GE(first_inline, 100.0);
+  EXPECT_LE(last_inline, 133.0);
+  EXPECT_GT(count["following"], 20 * 26);  // most of the window, at 20 ticks a second
+  EXPECT_EQ(count["leading"], 0);
+  for (const char* p : {"offset_following", "offset_leading", "overtaking", "side_by_side"})
+    EXPECT_GT(count[p], 0) << p;
+  EXPECT_GT(count["offset_following"] + count["offset_leading"], 0.6 * rows);
+  const auto traj = read_trajectories(out / "trajectories.csv");
   EXPECT_NEAR(traj.at("ego").front().s_m, 2907, 5);
-  EXPECT_GT(traj.at("ego").back().s_m, 5500);  // the Parabolica exit (s = 5545)
+  EXPECT_GT(traj.at("ego").back().s_m, 5500);  // past the Parabolica exit (s = 5545)
+  int van_left = 0, van_right = 0;
+  for (std::size_t i = 0; i < traj.at("ego").size(); ++i) {
+    EXPECT_LE(traj.at("ego")[i].speed_mps, 12.5 + 1e-6);
+    const int d = traj.at("van")[i].lane - traj.at("ego")[i].lane;
+    van_left += d > 0;
+    van_right += d < 0;
+  }
+  EXPECT_GT(van_left, 0);
+  EXPECT_GT(van_right, 0);
 }
 
 TEST(Traffic, SameSeedGivesByteIdenticalTrajectories) {

@@ -265,7 +265,7 @@ std::string report_html(const json& results, const ReportData& data, const std::
       " frames (" + cell(at_path(results, {"warmup", "s"}), 2) +
       " s, the trackers' confirmation) not scored; latency counts them.</p>\n";
   if (dets.empty()) s += "<p>No detector ran in this run.</p>\n";
-  s += headline_table(dets) + paper_table(dets) + breakdown_tables(dets) +
+  s += headline_table(dets) + findings_table(results) + paper_table(dets) + breakdown_tables(dets) +
        extras_tables(dets, results) + figures(plots, plot_error);
   s += "<h2>Configuration</h2><pre>" +
        html_escape(data.config_text.empty() ? "(not recorded)" : data.config_text) +

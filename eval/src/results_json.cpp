@@ -5,6 +5,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/metrics_accum.hpp>
+#include <lb/eval/paper_findings.hpp>
 #include <lb/eval/results.hpp>
 #include <sstream>
 
@@ -168,16 +169,18 @@ json to_json(const RunMetrics& m) {
                   {"frames", d.frames},
                   {"failed_frames", d.failed_frames},
                   {"rtk_decomposition", decomposition_json(d.rtk_decomposition)}};
-  return {{"frames", m.frames},
-          {"warmup", {{"s", m.config.warmup_s}, {"frames", m.warmup_frames}}},
-          {"frames_with_target", m.frames_with_target},
-          {"frames_with_rtk", m.frames_with_rtk},
-          {"rtk_error",
-           {{"x", offset_json(m.rtk_minus_exact_x, "m")},
-            {"y", offset_json(m.rtk_minus_exact_y, "m")},
-            {"horizontal_rms_m", num(m.rtk_horizontal_rms_m)}}},
-          {"config", config_json(m.config)},
-          {"detectors", dets}};
+  json j = {{"frames", m.frames},
+            {"warmup", {{"s", m.config.warmup_s}, {"frames", m.warmup_frames}}},
+            {"frames_with_target", m.frames_with_target},
+            {"frames_with_rtk", m.frames_with_rtk},
+            {"rtk_error",
+             {{"x", offset_json(m.rtk_minus_exact_x, "m")},
+              {"y", offset_json(m.rtk_minus_exact_y, "m")},
+              {"horizontal_rms_m", num(m.rtk_horizontal_rms_m)}}},
+            {"config", config_json(m.config)},
+            {"detectors", dets}};
+  if (m.paper_findings) j["paper_findings"] = to_json(*m.paper_findings);
+  return j;
 }
 
 json metric_schema(const MetricsConfig& c) {

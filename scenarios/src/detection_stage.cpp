@@ -5,7 +5,9 @@
 #include <chrono>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/detectors/fcnn_detector.hpp>
 #include <lb/detectors/plugin.hpp>
+#include <lb/eval/paper_findings.hpp>
 #include <lb/eval/report.hpp>
 #include <lb/sim/world.hpp>
 #include <nlohmann/json.hpp>
@@ -17,6 +19,23 @@ namespace {
 
 constexpr std::size_t kMaxSnapshots = 4;
 constexpr std::size_t kSnapshotPoints = 6000;  // subsampled for the report's BEV plots
+
+// The FCNN grid facts of the paper's findings: every built-in fcnn* detector whose parameters
+// parse as the FCNN's (the loader has created each once, so they do; a differently configured
+// one is left without grid facts, and its finding says so).
+eval::PaperFindingsInput paper_findings_input(const ScenarioConfig& cfg) {
+  eval::PaperFindingsInput in;
+  for (const DetectorSpec& d : cfg.detectors) {
+    if (!d.plugin.empty() || d.name.rfind("fcnn", 0) != 0) continue;
+    try {
+      const FcnnConfig c = parse_fcnn_params(d.params);
+      in.detectors.push_back({d.name, c.grid.cells, c.grid.channels, c.grid.range_m});
+    } catch (const std::invalid_argument&) {
+      in.detectors.push_back({d.name, std::nullopt, std::nullopt, std::nullopt});
+    }
+  }
+  return in;
+}
 
 nlohmann::json obstacle_json(std::uint64_t frame, double t_s, const Obstacle& o) {
   nlohmann::json j = {{"frame", frame},
@@ -191,7 +210,10 @@ void DetectionStage::finish(const std::string& config_text) {
   opt.title = "lidarbench: " + cfg_.name;
   per_frame_->commit();
   timings_->commit();
-  eval::write_eval_outputs(dir_, evaluator_.metrics(), {config_text, snapshots_});
+  eval::RunMetrics metrics = evaluator_.metrics();
+  if (cfg_.paper_findings)
+    metrics.paper_findings = eval::paper_findings(metrics, paper_findings_input(cfg_));
+  eval::write_eval_outputs(dir_, metrics, {config_text, snapshots_});
   add_failed_indices();
   if (!cfg_.outputs.report) return;  // results.json and per_frame.csv only
   const eval::ReportResult r = eval::render_report(dir_, opt);

@@ -1,4 +1,4 @@
-// The scenario's `evaluation` block: the scoring ROI and the warm-up.
+// The scenario's `evaluation` block: the scoring ROI, the warm-up and the paper's findings.
 #include <algorithm>
 #include <cmath>
 #include <lb/detectors/detector.hpp>
@@ -38,6 +38,7 @@ void read_evaluation(const Fields& top, ScenarioConfig& cfg) {
       if (!(cfg.roi.margin_m >= 0 && cfg.roi.margin_m <= 50))
         r.fail("margin_m", "must be in [0, 50] m");
     }
+    e.opt("paper_findings", cfg.paper_findings);
     e.finish();
   }
   cfg.evaluation.warmup_s = warmup ? *warmup : default_warmup_s(cfg);

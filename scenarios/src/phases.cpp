@@ -13,6 +13,10 @@ const char* to_string(Phase p) {
       return "overtaking";
     case Phase::kSideBySide:
       return "side_by_side";
+    case Phase::kOffsetFollowing:
+      return "offset_following";
+    case Phase::kOffsetLeading:
+      return "offset_leading";
   }
   return "?";
 }
@@ -35,7 +39,10 @@ Phase classify_phase(const Track& track, const ActorState& ego, const ActorState
   if (!same_lane) {
     if (std::abs(d) < 0.5 * (ego.length_m + target.length_m) + cfg.side_margin_m)
       return Phase::kSideBySide;
-    if (std::abs(d) < cfg.overtake_window_m) return Phase::kOvertaking;
+    if (std::abs(d) < cfg.overtake_window_m &&
+        std::abs(target.speed_mps - ego.speed_mps) >= cfg.overtake_min_speed_diff_mps)
+      return Phase::kOvertaking;
+    return d >= 0 ? Phase::kOffsetFollowing : Phase::kOffsetLeading;
   }
   return d >= 0 ? Phase::kFollowing : Phase::kLeading;
 }

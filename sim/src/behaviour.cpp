@@ -128,7 +128,10 @@ DriveCommand BehaviourController::command(const BehaviourStep& step, const Kinem
       const double desired =
           step.distance_gap_m > 0 ? step.distance_gap_m : step.time_gap_s * other->speed_mps;
       const double gap = bumper_gap_m(self, *other, lap_m_);
-      return {other->speed_mps + kFollowGain_1ps * (gap - desired), other->lane};
+      // lane >= 0: follow staggered, in a lane of its own (the paper's laterally offset
+      // following, docs/paper.md); -1: in line, in the target's lane.
+      return {other->speed_mps + kFollowGain_1ps * (gap - desired),
+              step.lane >= 0 ? step.lane : other->lane};
     }
     case BehaviourKind::kSideBySide: {
       if (!other) return {step.speed_mps, keep_lane};

@@ -41,5 +41,6 @@ outputs: {frames: none, gt: true, gnss: true, report: false}
 evaluation:
   warmup_s: 0.2
   roi: {kind: track, margin_m: 1}
+  paper_findings: true
 assertions:
   - {detector: geometric, metric: availability, gt: exact, min: 0.5}

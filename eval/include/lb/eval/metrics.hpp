@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <lb/core/types.hpp>
 #include <lb/eval/association.hpp>
+#include <lb/eval/paper_finding.hpp>
 #include <lb/eval/tracking.hpp>
 #include <map>
 #include <memory>
@@ -43,14 +44,15 @@ struct DetectorFrame {
 };
 
 // The phase names a frame may carry (EvalFrame::phase).
-inline constexpr const char* kPhaseNames[] = {"following", "leading", "overtaking", "side_by_side",
+inline constexpr const char* kPhaseNames[] = {"following",    "leading",          "overtaking",
+                                              "side_by_side", "offset_following", "offset_leading",
                                               "none"};
 
 // Everything the evaluator needs from one LiDAR frame; the runner fills it.
 struct EvalFrame {
   std::uint64_t frame = 0;
   double t_s = 0.0;            // simulation time of the sweep end [s]
-  std::string phase = "none";  // following | leading | overtaking | side_by_side | none
+  std::string phase = "none";  // one of kPhaseNames
   std::vector<GtObject> gt;
   std::optional<Eigen::Vector2d> rtk_target_xy;     // target from RTK via eq. 1, sensor frame [m]
   std::map<std::string, DetectorFrame> detections;  // by detector name
@@ -171,6 +173,9 @@ struct RunMetrics {
   std::optional<double> rtk_horizontal_rms_m;
   std::map<std::string, DetectorMetrics> detectors;
   MetricsConfig config;
+  // The paper's findings beside this run (paper_findings.hpp); set by the runner for a scenario
+  // with evaluation.paper_findings, absent from results.json otherwise.
+  std::optional<std::vector<PaperFinding>> paper_findings;
 };
 
 // One (frame, detector) line of per_frame.csv; empty optionals are empty cells.

@@ -30,6 +30,9 @@ std::string report_html(const nlohmann::json& results, const ReportData& data,
                         const std::vector<Plot>& plots, const std::string& title,
                         const std::string& plot_error);
 
+// The section "The paper's findings" from results.json's `paper_findings` ("" without them).
+std::string findings_table(const nlohmann::json& results);
+
 // Reads run_dir/results.json (required), per_frame.csv and report_data.json (optional), draws
 // run_dir/plots/*.png and writes run_dir/report.html atomically.
 ReportResult render_report(const std::filesystem::path& run_dir, const ReportOptions& opt = {});

@@ -56,6 +56,8 @@ struct ScenarioConfig {
   OutputConfig outputs;
   eval::MetricsConfig evaluation;     // the `evaluation` block: warm-up (and defaults)
   RoiConfig roi;                      // evaluation.roi
+  bool paper_findings = false;        // evaluation.paper_findings: results.json and the report
+                                      // set the run beside the paper's findings (docs/paper.md)
   std::vector<Assertion> assertions;  // checks on results.json after the run (scenario CI)
   // "FILE:LINE: field 'F': why" for what loads but cannot take effect (a step triggered after
   // duration_s, no LiDAR revolution in the run); printed by `run` and `validate`.

@@ -65,9 +65,10 @@ struct GnssConfig {
   int station_id = 1;                // RTK base station id in GGA [-]
 };
 
-// Defaults for a van: antenna 1.2 m ahead of the back (1.3 m behind the centre of a 5 m van),
-// lateral_m to the left, on the roof.
-GnssConfig van_gnss_config(double length_m = 5.0, double height_m = 2.5, double lateral_m = 0.3);
+// Defaults for a van, the paper's target (Sec. V and VI; docs/paper.md): the antenna on the
+// roof, 1.2 m ahead of the back (1.3 m behind the centre of a 5 m van) and 1 m in from the
+// lateral edge, which on the 2 m van is the centreline (lateral_m = 0, + left), 0.1 m up.
+GnssConfig van_gnss_config(double length_m = 5.0, double height_m = 2.5, double lateral_m = 0.0);
 // Defaults for the ego: antenna at the LiDAR above the centre, with a heading solution.
 GnssConfig ego_gnss_config();
 

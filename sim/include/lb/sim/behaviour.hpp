@@ -29,7 +29,8 @@ struct BehaviourStep {
   int side = +1;                 // overtake, side_by_side: +1 left, -1 right
   double speed_delta_mps = 5.0;  // overtake: how much faster than the target while passing
   double clearance_m = 8.0;      // overtake: bumper gap ahead of the target before pulling in
-  int lane = -1;                 // cruise, change_lane: lane to hold (0 rightmost; -1 keep)
+  int lane = -1;                 // cruise, change_lane, let_overtake: lane to hold (0 rightmost;
+                                 // -1 keep); follow: lane to hold (-1: the target's)
 };
 
 // What a controller needs to know of a vehicle.

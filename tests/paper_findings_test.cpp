@@ -177,6 +177,12 @@ TEST(PaperFindings, JsonLayoutAndReportTable) {
   EXPECT_NE(html.find("<td>yes</td>"), std::string::npos);
   EXPECT_NE(html.find("<td>no</td>"), std::string::npos);
   EXPECT_EQ(lb::eval::findings_table(lb::eval::to_json(RunMetrics{})), "");
+  // The page carries the table after the headline metrics, and none without findings.
+  const std::string page = lb::eval::report_html(j, {}, {}, "t", "");
+  EXPECT_LT(page.find("<h2>Headline metrics</h2>"), page.find("<h2>The paper's findings</h2>"));
+  EXPECT_EQ(lb::eval::report_html(lb::eval::to_json(RunMetrics{}), {}, {}, "t", "")
+                .find("The paper's findings"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -488,6 +488,39 @@ TEST(Metrics, DetectionsOfStaticObjectsAreCountedPerClassNotAsFalsePositives) {
   EXPECT_EQ(j["static_detections"]["total"].get<int>(), 3);
 }
 
+TEST(Metrics, FalsePositivesInsideTheRoiListTheStaticObjectNearThem) {
+  Evaluator ev;
+  EvalFrame f = frame(0, "following", {target(12, 0)});
+  f.static_gt = {{17, "barrier", box(20, 7, 0, 5.0, 0.3), 40}};
+  f.has_roi = true;
+  auto& d = f.detections["geometric"];
+  d.obstacles = {obstacle(12.5, 0),   // the target
+                 obstacle(20, 6.4),   // 0.45 m from the barrier: a static detection
+                 obstacle(20, 5.0),   // 1.85 m from it: a false positive near the barrier
+                 obstacle(30, 0.0),   // on the road, nothing near: a false positive
+                 obstacle(40, 9.0)};  // outside the ROI: ignored
+  d.in_roi = {true, true, true, true, false};
+  ev.add(f);
+  const auto m = ev.metrics().detectors.at("geometric").exact;
+  ASSERT_TRUE(m.roi.has_value());
+  EXPECT_EQ(m.roi->false_positives, 2u);
+  const std::map<std::string, std::size_t> near = {{"barrier", 1}, {"none", 1}};
+  EXPECT_EQ(m.roi->false_positives_near_static, near);
+  EXPECT_EQ(m.roi->static_detections.at("barrier"), 1u);
+  const auto j = lb::eval::to_json(ev.metrics())["detectors"]["geometric"]["exact"]["roi"];
+  EXPECT_EQ(j["false_positives_near_static"]["barrier"].get<int>(), 1);
+  EXPECT_EQ(j["false_positives_near_static"]["total"].get<int>(), 2);
+
+  Evaluator empty;  // no false positive: an empty list
+  EvalFrame g = frame(0, "following", {target(12, 0)});
+  g.has_roi = true;
+  g.detections["geometric"].obstacles = {obstacle(12.5, 0)};
+  g.detections["geometric"].in_roi = {true};
+  empty.add(g);
+  EXPECT_TRUE(
+      empty.metrics().detectors.at("geometric").exact.roi->false_positives_near_static.empty());
+}
+
 TEST(Metrics, FootprintDistance) {
   const lb::Box3 b = box(10, 0, M_PI / 2, 4.0, 2.0);  // 2 m along x, 4 m along y
   EXPECT_DOUBLE_EQ(lb::eval::detail::footprint_distance_m(b, {10.5, 1.5}), 0.0);

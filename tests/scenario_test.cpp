@@ -294,8 +294,8 @@ TEST(Scenario, AssertionsAreCheckedWhenTheScenarioLoads) {
   } catch (const lb::ConfigError& e) {
     const std::string w = e.what();
     EXPECT_NE(w.find("field 'assertions[0].metric': no metric 'roi.precison': no "
-                     "'precison' under 'roi' (valid: false_positives, hits, misses, pr, "
-                     "precision, recall, static_detections)"),
+                     "'precison' under 'roi' (valid: false_positives, false_positives_near_static, "
+                     "hits, misses, pr, precision, recall, static_detections)"),
               std::string::npos)
         << w;
   }

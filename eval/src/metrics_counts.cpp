@@ -14,14 +14,14 @@ double footprint_distance_m(const Box3& b, const Eigen::Vector2d& p) {
   return std::hypot(std::max(lx, 0.0), std::max(ly, 0.0));
 }
 
-// The nearest visible static object within the static gate of each obstacle's centre (many
-// obstacles may take one object: a long barrier often comes in several clusters).
+// The nearest visible static object within `gate_m` of each obstacle's centre (many obstacles
+// may take one object: a long barrier often comes in several clusters).
 std::vector<const std::string*> static_classes(const std::vector<Obstacle>& obs,
                                                const std::vector<StaticGt>& statics,
-                                               const MetricsConfig& c) {
+                                               double gate_m) {
   std::vector<const std::string*> out(obs.size(), nullptr);
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    double best = c.static_gate_m;
+    double best = gate_m;
     for (const StaticGt& g : statics) {
       const double d = footprint_distance_m(g.box_sensor, obs[i].centre.head<2>());
       if (d <= best && (!out[i] || d < best)) {
@@ -47,7 +47,8 @@ FrameAssociations associate_frame(const std::vector<Box3>& gt, const std::vector
   a.gate = associate_nearest(det_xy, gt_xy, c.gate_m);
   for (const MatchCriterion& k : c.pr_criteria)
     a.pr.push_back(associate_by_confidence(det, a.conf, gt, k));
-  a.static_cls = static_classes(obs, statics, c);
+  a.static_cls = static_classes(obs, statics, c.static_gate_m);
+  a.near_cls = static_classes(obs, statics, c.fp_near_static_m);
   return a;
 }
 
@@ -58,10 +59,12 @@ void count_scope(CountAccum& acc, const FrameAssociations& a, const Scope& s) {
   for (int j : a.gate.unmatched_gt) acc.misses += s.gt_counts[j] ? 1 : 0;
   for (int i : a.gate.unmatched_det) {
     if (!s.det_counts[i]) continue;
-    if (a.static_cls[i])
+    if (a.static_cls[i]) {
       ++acc.statics[*a.static_cls[i]];  // a static object: rightly reported, not a false vehicle
-    else
-      ++acc.fps;
+      continue;
+    }
+    ++acc.fps;
+    ++acc.fps_near[a.near_cls[i] ? *a.near_cls[i] : "none"];
   }
   if (acc.pr.size() != a.pr.size()) acc.pr.resize(a.pr.size());
   for (std::size_t k = 0; k < a.pr.size(); ++k) {
@@ -88,6 +91,7 @@ CountMetrics summarise(const CountAccum& a, const MetricsConfig& c) {
   m.precision = ratio(a.hits, a.hits + a.fps);
   m.recall = ratio(a.hits, a.hits + a.misses);
   m.static_detections = a.statics;
+  m.false_positives_near_static = a.fps_near;
   for (std::size_t k = 0; k < c.pr_criteria.size(); ++k) {
     PrMetrics p;
     p.criterion = c.pr_criteria[k].name();

@@ -78,7 +78,8 @@ json counts_json(const CountMetrics& c) {
           {"precision", num(c.precision)},
           {"recall", num(c.recall)},
           {"pr", pr_json(c.pr)},
-          {"static_detections", statics_json(c.static_detections)}};
+          {"static_detections", statics_json(c.static_detections)},
+          {"false_positives_near_static", statics_json(c.false_positives_near_static)}};
 }
 
 json tracking_json(const TrackingMetrics& t) {
@@ -190,6 +191,7 @@ json metric_schema(const MetricsConfig& c) {
   g.tracking = TrackingMetrics{};
   g.static_detections["*"] = 0;  // a class name (docs/world.md)
   g.roi->static_detections["*"] = 0;
+  g.roi->false_positives_near_static["*"] = 0;
   DetectorMetrics d;
   d.stage_ms["*"] = {};
   return gt_json(g, d);

@@ -69,10 +69,13 @@ struct MetricsConfig {
   std::vector<MatchCriterion> pr_criteria = {{MatchCriterion::Kind::kCentreDistance, 1.0},
                                              {MatchCriterion::Kind::kCentreDistance, 2.0},
                                              {MatchCriterion::Kind::kBevIou, 0.5}};
-  double warmup_s = 0.0;       // frames ending less than this after the first frame [s] are not
-                               // scored (the trackers' warm-up)
-  double static_gate_m = 1.0;  // an unmatched detection whose centre is this close to a visible
-                               // static object's footprint is a static detection [m]
+  double warmup_s = 0.0;          // frames ending less than this after the first frame [s] are not
+                                  // scored (the trackers' warm-up)
+  double static_gate_m = 1.0;     // an unmatched detection whose centre is this close to a visible
+                                  // static object's footprint is a static detection [m]
+  double fp_near_static_m = 3.0;  // a false positive this close to a visible static object's
+                                  // footprint is listed under its class in
+                                  // false_positives_near_static (still a false positive) [m]
 };
 
 // A frame in the warm-up: it ended less than warmup_s after the first frame ended (1 us of
@@ -133,6 +136,9 @@ struct CountMetrics {
   std::optional<double> precision, recall;
   std::vector<PrMetrics> pr;
   std::map<std::string, std::size_t> static_detections;  // per static class, not false positives
+  // The false positives by the class of the nearest visible static object within
+  // fp_near_static_m ("none": no static object that near): which part of the world they are.
+  std::map<std::string, std::size_t> false_positives_near_static;
 };
 
 // Metrics of one detector against one ground truth (exact or RTK).

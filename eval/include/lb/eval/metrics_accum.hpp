@@ -35,7 +35,8 @@ struct PrAccum {
 struct CountAccum {
   std::size_t hits = 0, misses = 0, fps = 0;
   std::vector<PrAccum> pr;
-  std::map<std::string, std::size_t> statics;  // static detections per class
+  std::map<std::string, std::size_t> statics;   // static detections per class
+  std::map<std::string, std::size_t> fps_near;  // false positives per nearest static class
 };
 
 // Which ground truth can be missed and which unmatched obstacle is a false positive, in one
@@ -52,6 +53,7 @@ struct FrameAssociations {
   std::vector<double> conf;
   std::vector<const std::string*> static_cls;  // per obstacle: the static object's class near
                                                // its centre, or nullptr
+  std::vector<const std::string*> near_cls;    // the same within fp_near_static_m
 };
 
 FrameAssociations associate_frame(const std::vector<Box3>& gt, const std::vector<Obstacle>& obs,

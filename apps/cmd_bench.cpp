@@ -17,6 +17,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/detectors/fcnn_config.hpp>
 #include <lb/scenarios/bench_report.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <memory>
@@ -172,9 +173,11 @@ void bench_command(const BenchArgs& a) {
       a.quick ? "quick" : "full", cores, in.lidar.mhz_per_cpu);
   std::fputs(format_bench_table(f).c_str(), stdout);
   if (!a.json.empty()) {
-    write_file_atomic(a.json, bench_figures_json(f, {{"mode", a.quick ? "quick" : "full"},
-                                                     {"run_default_scenario", in.run->scenario},
-                                                     {"machine_cores", std::to_string(cores)}}));
+    write_file_atomic(a.json,
+                      bench_figures_json(f, {{"mode", a.quick ? "quick" : "full"},
+                                             {"run_default_scenario", in.run->scenario},
+                                             {"fcnn_backend", to_string(FcnnConfig{}.backend)},
+                                             {"machine_cores", std::to_string(cores)}}));
     std::printf("wrote %s\n", a.json.c_str());
   }
   fs::remove_all(tmp);

@@ -1,8 +1,11 @@
-// FCNN per-stage timing: features, inference, clustering, boxes, full vs compact, on a
-// synthetic VLP-16-like frame (random weights: timing only). Run with --benchmark_filter.
+// FCNN per-stage timing: features, inference, clustering, boxes, full vs compact, OpenCV DNN vs
+// oneDNN, fp32 vs bf16, on a synthetic VLP-16-like frame (random weights: timing only). Run
+// with --benchmark_filter.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <lb/detectors/fcnn_box.hpp>
 #include <lb/detectors/fcnn_cluster.hpp>
 #include <lb/detectors/fcnn_detector.hpp>
@@ -32,42 +35,68 @@ std::vector<lb::LidarPoint> vlp16_like_frame() {
   return pts;
 }
 
-lb::FcnnConfig config_for(lb::FcnnVariant variant, int cells) {
+// args: variant (0 full, 1 compact), grid cells, backend (0 opencv, 1 onednn), precision
+// (0 fp32, 1 bf16).
+lb::FcnnConfig config_for(const benchmark::State& state) {
   lb::FcnnConfig c;
-  c.variant = variant;
-  c.grid.cells = cells;
-  c.threads = 2;
+  c.variant = state.range(0) == 0 ? lb::FcnnVariant::kFull : lb::FcnnVariant::kCompact;
+  c.grid.cells = static_cast<int>(state.range(1));
+  c.backend = state.range(2) == 0 ? lb::FcnnBackend::kOpenCvCpu : lb::FcnnBackend::kOneDnn;
+  c.precision = state.range(3) == 0 ? lb::FcnnPrecision::kFp32 : lb::FcnnPrecision::kBf16;
+  // 2 threads: the figures are defined on 2 cores. LB_FCNN_BENCH_THREADS=1 gives one thread's
+  // CPU time per frame, a measure of the work that OpenMP's spin-waiting on a shared machine
+  // does not inflate.
+  const char* threads = std::getenv("LB_FCNN_BENCH_THREADS");
+  c.threads = threads ? std::atoi(threads) : 2;
   return c;
 }
 
 lb::FcnnNet net_for(const lb::FcnnConfig& c) {
   const lb::FcnnArchitecture arch = lb::fcnn_architecture(c.variant, c.grid.channels);
-  return lb::FcnnNet::build(arch, lb::random_fcnn_weights(arch, 1), c.backend);
+  return lb::FcnnNet::build(arch, lb::random_fcnn_weights(arch, 1), c.backend, c.precision);
 }
 
-// args: variant (0 full, 1 compact), grid cells.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 void BM_FcnnStages(benchmark::State& state) {
-  const auto variant = state.range(0) == 0 ? lb::FcnnVariant::kFull : lb::FcnnVariant::kCompact;
-  const lb::FcnnConfig cfg = config_for(variant, static_cast<int>(state.range(1)));
+  const lb::FcnnConfig cfg = config_for(state);
+  if (!lb::fcnn_precision_available(cfg.precision)) {
+    state.SkipWithError("precision unavailable on this CPU");
+    return;
+  }
   lb::FcnnDetector det(cfg, net_for(cfg));
   lb::LidarFrame frame;
   frame.points = vlp16_like_frame();
-  det.detect(frame);  // warm-up: OpenCV allocates and packs weights on the first run
+  det.detect(frame);  // warm-up: the libraries allocate and pack weights on the first run
   std::map<std::string, double> total;
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     const lb::DetectionResult r = det.detect(frame);
     for (const lb::StageTiming& t : r.timings) total[t.stage] += t.ms;
     benchmark::DoNotOptimize(r.obstacles.data());
   }
-  for (const auto& [stage, ms] : total)
-    state.counters[stage + "_ms"] = ms / static_cast<double>(state.iterations());
-  state.SetLabel(std::string(lb::to_string(variant)) + " " + std::to_string(cfg.grid.cells));
+  const double n = static_cast<double>(state.iterations());
+  for (const auto& [stage, ms] : total) state.counters[stage + "_ms"] = ms / n;
+  // Every thread's CPU time (cpu_time is the main thread's only), per frame.
+  state.counters["process_cpu"] = (process_cpu_ms() - cpu0) / n;
+  state.SetLabel(std::string(lb::to_string(cfg.variant)) + " " + std::to_string(cfg.grid.cells) +
+                 " " + lb::to_string(cfg.backend) + " " + lb::to_string(cfg.precision));
 }
+// The default backend's rows first (lidarbench bench reads them), then the other backend and
+// bf16 at 672.
 BENCHMARK(BM_FcnnStages)
-    ->Args({0, 672})
-    ->Args({1, 672})
-    ->Args({1, 512})
-    ->Args({1, 384})
+    ->Args({0, 672, 1, 0})
+    ->Args({1, 672, 1, 0})
+    ->Args({1, 512, 1, 0})
+    ->Args({1, 384, 1, 0})
+    ->Args({0, 672, 0, 0})
+    ->Args({1, 672, 0, 0})
+    ->Args({0, 672, 1, 1})
+    ->Args({1, 672, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();

@@ -10,6 +10,11 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentatio
 # Boost.Random's ziggurat normal distribution (header only; PCL needs Boost anyway).
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc dnn videoio imgcodecs)
+# oneDNN (Debian's libdnnl-dev 2.6), the FCNN's second inference backend
+# (detectors/src/fcnn/onednn_adapter.cpp). Debian builds it on OpenMP (GNU libgomp), whose
+# omp_set_num_threads sets its thread count, hence OpenMP too.
+find_package(dnnl 2.6 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 find_package(yaml-cpp REQUIRED)

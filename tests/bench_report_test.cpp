@@ -35,18 +35,27 @@ const char* kGeometricJson = R"({"benchmarks": [
      "real_time": 45.0, "cpu_time": 45.0, "time_unit": "ms", "speedup_vs_pcl": 19.5}
   ]})";
 
+// BM_FcnnStages/<variant>/<grid>/<backend>/<precision>: backend 1 (oneDNN) is the default.
 const char* kFcnnJson = R"({"benchmarks": [
-    {"name": "BM_FcnnStages/0/672/real_time", "run_type": "iteration", "iterations": 10,
-     "real_time": 180.0, "cpu_time": 300.0, "time_unit": "ms", "label": "full 672",
-     "features_ms": 10.0, "inference_ms": 160.0, "cluster_ms": 10.0},
-    {"name": "BM_FcnnStages/1/672/real_time", "run_type": "iteration", "iterations": 20,
+    {"name": "BM_FcnnStages/0/672/1/0/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 180.0, "cpu_time": 300.0, "time_unit": "ms", "label": "full 672 onednn fp32",
+     "features_ms": 10.0, "inference_ms": 160.0, "cluster_ms": 10.0, "process_cpu": 340.0},
+    {"name": "BM_FcnnStages/1/672/1/0/real_time", "run_type": "iteration", "iterations": 20,
      "real_time": 80.0, "cpu_time": 150.0, "time_unit": "ms", "label": "compact 672",
-     "features_ms": 10.0, "inference_ms": 60.0, "cluster_ms": 10.0},
-    {"name": "BM_FcnnStages/1/512/real_time", "run_type": "iteration", "iterations": 30,
+     "features_ms": 10.0, "inference_ms": 60.0, "cluster_ms": 10.0, "process_cpu": 155.0},
+    {"name": "BM_FcnnStages/1/512/1/0/real_time", "run_type": "iteration", "iterations": 30,
      "real_time": 60.0, "cpu_time": 100.0, "time_unit": "ms", "label": "compact 512"},
-    {"name": "BM_FcnnStages/1/384/real_time", "run_type": "iteration", "iterations": 40,
+    {"name": "BM_FcnnStages/1/384/1/0/real_time", "run_type": "iteration", "iterations": 40,
      "real_time": 40.0, "cpu_time": 70.0, "time_unit": "ms", "label": "compact 384"},
-    {"name": "BM_FcnnStages/1/672/real_time_mean", "run_type": "aggregate",
+    {"name": "BM_FcnnStages/0/672/0/0/real_time", "run_type": "iteration", "iterations": 5,
+     "real_time": 360.0, "cpu_time": 400.0, "time_unit": "ms", "label": "full 672 opencv"},
+    {"name": "BM_FcnnStages/1/672/0/0/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 200.0, "cpu_time": 250.0, "time_unit": "ms", "label": "compact 672 opencv"},
+    {"name": "BM_FcnnStages/0/672/1/1/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 120.0, "cpu_time": 200.0, "time_unit": "ms", "label": "full 672 bf16"},
+    {"name": "BM_FcnnStages/1/672/1/1/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 50.0, "cpu_time": 90.0, "time_unit": "ms", "label": "compact 672 bf16"},
+    {"name": "BM_FcnnStages/1/672/1/0/real_time_mean", "run_type": "aggregate",
      "real_time": 1.0, "cpu_time": 1.0, "time_unit": "ms"}
   ]})";
 
@@ -99,7 +108,7 @@ TEST(BenchReport, FindMatchesWholeNameSegmentsAndSkipsAggregates) {
   EXPECT_DOUBLE_EQ(lb::find_bench(g, "BM_PclBaseline")->real_time_ms, 40.0);     // s -> ms
   EXPECT_EQ(lb::find_bench(g, "BM_Geo"), nullptr);
   const lb::BenchSuite f = lb::parse_benchmark_json(kFcnnJson, "f");
-  const lb::BenchEntry* compact = lb::find_bench(f, "BM_FcnnStages/1/672");
+  const lb::BenchEntry* compact = lb::find_bench(f, "BM_FcnnStages/1/672/1/0");
   ASSERT_NE(compact, nullptr);
   EXPECT_EQ(compact->label, "compact 672");
   EXPECT_DOUBLE_EQ(compact->real_time_ms, 80.0);
@@ -119,9 +128,21 @@ TEST(BenchReport, ExtractsEveryHeadlineFigureExactly) {
                                                      {"geometric_vs_pcl_same_process_ratio", 19.5},
                                                      {"fcnn_full_ms", 180.0},
                                                      {"fcnn_compact_ms", 80.0},
+                                                     {"fcnn_full_672_ms", 180.0},
+                                                     {"fcnn_compact_672_ms", 80.0},
                                                      {"fcnn_compact_512_ms", 60.0},
                                                      {"fcnn_compact_384_ms", 40.0},
+                                                     {"fcnn_opencv_full_672_ms", 360.0},
+                                                     {"fcnn_opencv_compact_672_ms", 200.0},
+                                                     {"fcnn_onednn_full_672_ms", 180.0},
+                                                     {"fcnn_onednn_compact_672_ms", 80.0},
+                                                     {"fcnn_onednn_bf16_full_672_ms", 120.0},
+                                                     {"fcnn_onednn_bf16_compact_672_ms", 50.0},
+                                                     {"fcnn_full_onednn_speedup_vs_opencv", 2.0},
+                                                     {"fcnn_compact_onednn_speedup_vs_opencv", 2.5},
                                                      {"fcnn_compact_main_thread_cpu_ms", 150.0},
+                                                     {"fcnn_compact_process_cpu_ms", 155.0},
+                                                     {"fcnn_full_process_cpu_ms", 340.0},
                                                      {"fcnn_full_inference_ms", 160.0},
                                                      {"fcnn_compact_inference_ms", 60.0},
                                                      {"sim_realtime_factor", 5.0},
@@ -132,7 +153,7 @@ TEST(BenchReport, ExtractsEveryHeadlineFigureExactly) {
     ASSERT_NE(g, nullptr) << key;
     EXPECT_DOUBLE_EQ(g->value, value) << key;
   }
-  EXPECT_EQ(f.fcnn_stages.size(), 8u);  // (CPU + 3 stages) x 2 variants
+  EXPECT_EQ(f.fcnn_stages.size(), 10u);  // (2 CPU times + 3 stages) x 2 variants
 }
 
 TEST(BenchReport, TargetsAreJudged) {
@@ -145,6 +166,8 @@ TEST(BenchReport, TargetsAreJudged) {
   EXPECT_TRUE(*figure(f, "run_default_s")->met);
   EXPECT_TRUE(*figure(f, "peak_rss_mib")->met);
   EXPECT_FALSE(figure(f, "fcnn_full_ms")->met.has_value());  // no target
+  EXPECT_TRUE(*figure(f, "fcnn_full_672_ms")->met);          // 180 <= 250
+  EXPECT_EQ(figure(f, "fcnn_full_672_ms")->target, "<= 250");
   const std::string table = lb::format_bench_table(f);
   EXPECT_NE(table.find("geometric_vs_pcl_ratio"), std::string::npos);
   EXPECT_NE(table.find("NO"), std::string::npos);
@@ -170,7 +193,7 @@ TEST(BenchReport, AbsentSuitesAndErrorsAreMissingNotZero) {
   const lb::BenchFigures f = lb::extract_bench_figures(in);
   EXPECT_TRUE(f.figures.empty());
   EXPECT_EQ(figure(f, "geometric_hz"), nullptr);
-  EXPECT_EQ(f.missing.size(), 16u);  // every headline figure, no FCNN stages
+  EXPECT_EQ(f.missing.size(), 26u);  // every headline figure (14 of the FCNN), no FCNN stages
   const lb::BenchSuite empty = lb::parse_benchmark_json(R"({"benchmarks": []})", "e");
   EXPECT_TRUE(empty.entries.empty());
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <lb/core/error.hpp>
+#include <lb/detectors/fcnn_config.hpp>
 #include <lb/scenarios/bench_report.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -11,6 +12,10 @@ namespace lb {
 namespace {
 
 using nlohmann::json;
+
+// bench/fcnn_bench.cpp's backend argument of the default backend (FcnnConfig::backend).
+const char* const kFcnnDefaultBackendIndex =
+    FcnnConfig{}.backend == FcnnBackend::kOneDnn ? "1" : "0";
 
 double to_ms(double t, const std::string& unit, const std::string& source) {
   if (unit == "ns") return t * 1e-6;
@@ -158,33 +163,57 @@ void geometric_figures(const BenchSuite& s, FigureSink& k) {
   k.add(v, fig("geometric_vs_pcl_same_process_ratio", "x", "same, alternating per frame"), same);
 }
 
-// Whole-frame wall time per variant and grid; the stage split and the main thread's CPU time
-// (an idle-machine estimate when the 2 cores are shared) for the two 672 variants.
+// Whole-frame wall time per variant, grid, backend and precision (bench/fcnn_bench.cpp's
+// BM_FcnnStages/<variant>/<grid>/<backend>/<precision>, backend 0 OpenCV, 1 oneDNN); the stage
+// split, the main thread's and the process's CPU time for the default backend at 672; oneDNN
+// against OpenCV from the same run.
 void fcnn_figures(const BenchSuite& s, FigureSink& k) {
   struct Variant {
-    const char* key;
-    const char* bench;
+    std::string key;
+    std::string bench;
+    std::optional<double> at_most;  // target [ms]
     bool split;
   };
-  const Variant variants[] = {{"full", "BM_FcnnStages/0/672", true},
-                              {"compact", "BM_FcnnStages/1/672", true},
-                              {"compact_512", "BM_FcnnStages/1/512", false},
-                              {"compact_384", "BM_FcnnStages/1/384", false}};
+  const std::string def = kFcnnDefaultBackendIndex;
+  const Variant variants[] = {
+      {"full_672", "BM_FcnnStages/0/672/" + def + "/0", 250.0, false},
+      {"compact_672", "BM_FcnnStages/1/672/" + def + "/0", 100.0, false},
+      {"full", "BM_FcnnStages/0/672/" + def + "/0", std::nullopt, true},
+      {"compact", "BM_FcnnStages/1/672/" + def + "/0", 100.0, true},
+      {"compact_512", "BM_FcnnStages/1/512/" + def + "/0", std::nullopt, false},
+      {"compact_384", "BM_FcnnStages/1/384/" + def + "/0", std::nullopt, false},
+      {"opencv_full_672", "BM_FcnnStages/0/672/0/0", std::nullopt, false},
+      {"opencv_compact_672", "BM_FcnnStages/1/672/0/0", std::nullopt, false},
+      {"onednn_full_672", "BM_FcnnStages/0/672/1/0", std::nullopt, false},
+      {"onednn_compact_672", "BM_FcnnStages/1/672/1/0", std::nullopt, false},
+      {"onednn_bf16_full_672", "BM_FcnnStages/0/672/1/1", std::nullopt, false},
+      {"onednn_bf16_compact_672", "BM_FcnnStages/1/672/1/1", std::nullopt, false}};
   for (const Variant& var : variants) {
-    const std::string v(var.key);
+    const std::string& v = var.key;
     const auto ms = real_ms(s, var.bench);
+    const BenchEntry* e = find_bench(s, var.bench);
     BenchFigure f =
         fig("fcnn_" + v + "_ms", "ms",
-            std::string(var.bench).substr(14) + " (variant/grid), whole frame, 2 cores");
-    if (v != "full") f = target(f, 100.0, true, ms);
+            (e && !e->label.empty() ? e->label : var.bench.substr(14)) + ", whole frame, 2 cores");
+    if (var.at_most) f = target(f, *var.at_most, true, ms);
     k.add(k.out.figures, f, ms);
-    const BenchEntry* e = find_bench(s, var.bench);
     if (!var.split || !e || !e->error_message.empty()) continue;
     k.add(k.out.fcnn_stages, fig("fcnn_" + v + "_main_thread_cpu_ms", "ms", "main-thread CPU"),
           e->cpu_time_ms);
+    k.add(k.out.fcnn_stages, fig("fcnn_" + v + "_process_cpu_ms", "ms", "all threads' CPU"),
+          counter(s, var.bench, "process_cpu"));
     for (const auto& [c, val] : e->counters)
       if (c.size() > 3 && c.compare(c.size() - 3, 3, "_ms") == 0)
         k.add(k.out.fcnn_stages, fig("fcnn_" + v + "_" + c, "ms", "FCNN " + v + " stage"), val);
+  }
+  // OpenCV's wall time over oneDNN's on the same frames in the same run (> 1: oneDNN faster).
+  for (const char* v : {"full", "compact"}) {
+    const std::string name = std::string(v) == "full" ? "0" : "1";
+    k.add(k.out.figures,
+          fig(std::string("fcnn_") + v + "_onednn_speedup_vs_opencv", "x",
+              std::string(v) + " 672: OpenCV wall / oneDNN wall, same run"),
+          ratio(real_ms(s, "BM_FcnnStages/" + name + "/672/0/0"),
+                real_ms(s, "BM_FcnnStages/" + name + "/672/1/0")));
   }
 }
 

@@ -17,7 +17,8 @@ double ms_since(Clock::time_point t0) {
 }  // namespace
 
 FcnnDetector::FcnnDetector(const FcnnConfig& config)
-    : FcnnDetector(config, FcnnNet::load(config.model_path, config.weights_path, config.backend)) {}
+    : FcnnDetector(config, FcnnNet::load(config.model_path, config.weights_path, config.backend,
+                                         config.precision)) {}
 
 FcnnDetector::FcnnDetector(const FcnnConfig& config, FcnnNet net)
     : config_(config), net_(std::move(net)) {
@@ -98,8 +99,11 @@ DetectionResult FcnnDetector::detect_points(const std::vector<LidarPoint>& point
   const FcnnFeatures features = fcnn_features(points, config_.grid);
   result.timings.push_back({"features", ms_since(t0)});
   t0 = Clock::now();
-  const FcnnMaps maps =
-      decode_fcnn_output(forward_mirror_averaged(net_, features, config_.mirror_passes), features);
+  if (config_.mirror_passes == 1)
+    net_.forward(features, raw_);
+  else
+    raw_ = forward_mirror_averaged(net_, features, config_.mirror_passes);
+  const FcnnMaps maps = decode_fcnn_output(raw_, features);
   result.timings.push_back({"inference", ms_since(t0)});
   t0 = Clock::now();
   const std::vector<FcnnCluster> clusters =

@@ -75,9 +75,21 @@ void parse_choices(FcnnConfig& c, const DetectorParams& p) {
       c.backend = FcnnBackend::kOpenCvCpu;
     else if (it->second == "cuda")
       c.backend = FcnnBackend::kCuda;
+    else if (it->second == "onednn")
+      c.backend = FcnnBackend::kOneDnn;
     else
-      throw std::invalid_argument("backend: '" + it->second + "' is not opencv or cuda");
+      throw std::invalid_argument("backend: '" + it->second + "' is not onednn, opencv or cuda");
   }
+  if (auto it = p.find("precision"); it != p.end()) {
+    if (it->second == "fp32")
+      c.precision = FcnnPrecision::kFp32;
+    else if (it->second == "bf16")
+      c.precision = FcnnPrecision::kBf16;
+    else
+      throw std::invalid_argument("precision: '" + it->second + "' is not fp32 or bf16");
+  }
+  if (c.precision != FcnnPrecision::kFp32 && c.backend != FcnnBackend::kOneDnn)
+    throw std::invalid_argument("precision: '" + p.at("precision") + "' needs backend: onednn");
 }
 
 }  // namespace
@@ -105,6 +117,7 @@ FcnnConfig parse_fcnn_params(const DetectorParams& p) {
                                               "use_all_grids",
                                               "box",
                                               "backend",
+                                              "precision",
                                               "threads",
                                               "mirror_passes",
                                               "min_height_m",

@@ -10,10 +10,17 @@ namespace lb {
 // Full: Apollo's widths (about 3.0 M parameters). Compact: every width halved (~0.75 M).
 enum class FcnnVariant : std::uint8_t { kFull, kCompact };
 
-// Which OpenCV DNN backend runs the network.
+// Which inference library runs the network (docs/fcnn.md "Inference backends").
 enum class FcnnBackend : std::uint8_t {
-  kOpenCvCpu,  // DNN_BACKEND_OPENCV + DNN_TARGET_CPU (default)
-  kCuda,       // DNN_BACKEND_CUDA + DNN_TARGET_CUDA, only where OpenCV was built with it
+  kOpenCvCpu,  // OpenCV DNN, DNN_BACKEND_OPENCV + DNN_TARGET_CPU
+  kCuda,       // OpenCV DNN, DNN_BACKEND_CUDA + DNN_TARGET_CUDA, only where OpenCV has it
+  kOneDnn,     // oneDNN (Debian's libdnnl 2.6) primitives, blocked layouts (default)
+};
+
+// Arithmetic of the oneDNN backend (the OpenCV backends are fp32 only).
+enum class FcnnPrecision : std::uint8_t {
+  kFp32,  // float throughout (default)
+  kBf16,  // bfloat16 weights and activations, float accumulation (AVX512_BF16 CPUs)
 };
 
 // How an obstacle's box is fitted to its points.
@@ -48,11 +55,13 @@ struct FcnnConfig {
   FcnnGridConfig grid;
   Cluster2DConfig cluster;
   FcnnVariant variant = FcnnVariant::kFull;
-  FcnnBackend backend = FcnnBackend::kOpenCvCpu;
+  FcnnBackend backend = FcnnBackend::kOneDnn;
+  FcnnPrecision precision = FcnnPrecision::kFp32;
   FcnnBoxMode box = FcnnBoxMode::kMinArea;
   std::string model_path;     // .onnx, or a Caffe .prototxt
   std::string weights_path;   // the .caffemodel for a .prototxt (default: same stem)
-  int threads = 0;            // OpenCV worker threads; 0 keeps OpenCV's default [threads]
+  int threads = 0;            // inference threads (OpenCV's pool, or OpenMP's for oneDNN);
+                              // 0 keeps the library's default: one per allowed core [threads]
   int mirror_passes = 1;      // network runs averaged: 1, 2 (+ row mirror), 4 (+ column, both)
   bool roi_track = false;     // `roi: track`: only points over the frame's drivable area reach
                               // the features (beyond the paper; off in its configuration)
@@ -61,5 +70,7 @@ struct FcnnConfig {
 };
 
 const char* to_string(FcnnVariant v);
+const char* to_string(FcnnBackend b);    // "opencv", "cuda", "onednn"
+const char* to_string(FcnnPrecision p);  // "fp32", "bf16"
 
 }  // namespace lb

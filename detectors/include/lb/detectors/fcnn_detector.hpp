@@ -1,5 +1,6 @@
 #pragma once
-// The "fcnn" detector: features -> OpenCV DNN -> Cluster2D -> boxes, Apollo's cnnseg pipeline.
+// The "fcnn" detector: features -> network (oneDNN or OpenCV DNN) -> Cluster2D -> boxes, Apollo's
+// cnnseg pipeline.
 #include <lb/detectors/detector.hpp>
 #include <lb/detectors/fcnn_cluster.hpp>
 #include <lb/detectors/fcnn_config.hpp>
@@ -22,6 +23,7 @@ class FcnnDetector : public Detector {
   DetectionResult detect_points(const std::vector<LidarPoint>& points);
   FcnnConfig config_;
   FcnnNet net_;
+  FcnnRawOutput raw_;  // the network's output, its storage reused from frame to frame
 };
 
 // Turns Cluster2D output into obstacles (sensor frame) with the configured box builder; the
@@ -37,7 +39,8 @@ std::vector<Obstacle> drop_flat_obstacles(std::vector<Obstacle> obstacles, doubl
 // the source tree when that file exists), weights (.caffemodel), variant (full|compact),
 // grid (cells), range_m, channels (6|8), min_z_m, max_z_m, objectness_thresh,
 // confidence_thresh, height_thresh_m, min_points, use_all_grids (true|false),
-// box (min_area|heading|amodal), backend (opencv|cuda), threads, mirror_passes (1|2|4),
+// box (min_area|heading|amodal), backend (onednn|opencv|cuda), precision (fp32|bf16; bf16
+// with onednn only), threads, mirror_passes (1|2|4),
 // min_height_m, roi (none|track).
 // The layers come from the model file; variant only picks the default file name.
 // Throws std::invalid_argument("key: why").

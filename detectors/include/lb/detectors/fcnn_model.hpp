@@ -1,5 +1,5 @@
 #pragma once
-// Model files for the FCNN and the OpenCV DNN runtime that runs them.
+// Model files for the FCNN and the runtimes that run them (OpenCV DNN, oneDNN).
 // Files: ONNX (input "data" 1 x C x H x W with symbolic H and W, output "deconv0" 1 x 12 x H x W)
 // or Caffe (a .prototxt text plus a .caffemodel NetParameter holding the blobs), both written
 // here by a protobuf-free serializer and loaded through OpenCV's readNetFromONNX /
@@ -35,31 +35,44 @@ struct FcnnRawOutput {
 // true when this OpenCV build can run DNN on CUDA.
 bool fcnn_cuda_available();
 
-// A loaded network (OpenCV DNN under the hood; dnn_adapter.cpp is the one file that sees it).
+// A loaded network. OpenCV DNN (dnn_adapter.cpp) or oneDNN (onednn_adapter.cpp) under the
+// hood; those two files are the only ones that see the libraries' types. Building or loading
+// one also sets glibc's allocator so that frame-sized blocks are reused, not mapped and
+// unmapped per frame (docs/performance.md, "FCNN inference backends").
 class FcnnNet {
  public:
   // .onnx -> readNetFromONNX; .prototxt -> readNetFromCaffe(prototxt, weights_path, or the
-  // same stem with .caffemodel when empty). Throws std::invalid_argument naming the file when it
-  // is missing, RuntimeError when OpenCV cannot parse it or the backend is unavailable.
+  // same stem with .caffemodel when empty). kOneDnn takes the file's blobs (read by OpenCV's
+  // importer) into fcnn_architecture's layers, which the file must match. Throws
+  // std::invalid_argument naming the file when it is missing, RuntimeError when it cannot be
+  // parsed, is not the project's network (oneDNN) or the backend/precision is unavailable.
   static FcnnNet load(const std::string& model_path, const std::string& weights_path,
-                      FcnnBackend backend);
-  // Builds the same network in memory layer by layer (cv::dnn::Net::addLayer with blobs).
+                      FcnnBackend backend, FcnnPrecision precision = FcnnPrecision::kFp32);
+  // Builds the same network in memory layer by layer.
   static FcnnNet build(const FcnnArchitecture& arch, const FcnnWeights& weights,
-                       FcnnBackend backend);
+                       FcnnBackend backend, FcnnPrecision precision = FcnnPrecision::kFp32);
   FcnnNet(FcnnNet&&) noexcept;
   FcnnNet& operator=(FcnnNet&&) noexcept;
   ~FcnnNet();
 
   // Runs one 1 x C x H x W feature blob; throws RuntimeError unless the output is 1 x 12 x H x W.
   FcnnRawOutput forward(const FcnnFeatures& features);
+  // The same into `out`, whose storage is reused from frame to frame.
+  void forward(const FcnnFeatures& features, FcnnRawOutput& out);
+
+  // The engine interface, defined privately in detectors/src/fcnn/engine.hpp.
+  struct Impl;
 
  private:
-  struct Impl;
   explicit FcnnNet(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
-// Sets OpenCV's worker thread count (0 leaves the default).
+// Sets the inference thread count of both backends: OpenCV's worker pool and the OpenMP team
+// oneDNN runs in (0 leaves the libraries' defaults, one thread per allowed core).
 void set_fcnn_threads(int threads);
+
+// Whether this build and CPU can run `precision` on the oneDNN backend (bf16: AVX512_BF16).
+bool fcnn_precision_available(FcnnPrecision precision);
 
 }  // namespace lb

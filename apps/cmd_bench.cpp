@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
@@ -155,6 +156,10 @@ ScenarioRunCost run_scenario_child(const fs::path& tmp, bool quick) {
 }
 
 void bench_command(const BenchArgs& a) {
+  // The children's libgomp (the FCNN's oneDNN backend) sleeps rather than spins between layers
+  // unless the caller chose otherwise: the ./lidarbench script's setting, for suites started
+  // from build/bin directly (docs/performance.md, "FCNN inference backends").
+  setenv("OMP_WAIT_POLICY", "passive", 0);
   const fs::path dir = bin_dir();
   check_binaries(dir);
   const fs::path tmp = fs::temp_directory_path() / ("lidarbench_bench_" + std::to_string(getpid()));

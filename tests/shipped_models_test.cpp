@@ -2,12 +2,14 @@
 // generated from datasets/fcnn_eval.yaml (deterministic by seed, about a second), each model is
 // scored by `lidarbench detect` with the post-processing its model card gives, and the card's
 // figures are checked: the count of vehicles found within 1 m of their centre (within 40 m),
-// give or take two (OpenCV's float sums may differ between CPUs), and for the model the card
-// says reaches it, the target recall of 0.9.
+// give or take two (float sums may differ between CPUs), and for the model the card says reaches
+// it, the target recall of 0.9. Each model runs on the default backend (oneDNN, fp32),
+// on OpenCV DNN, and in bf16 (the card's bf16 figures; skipped on CPUs without AVX512_BF16).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <lb/detectors/fcnn_model.hpp>
 #include <lb/scenarios/dataset.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,18 +28,24 @@ struct CardFigures {
   std::string params;  // --param list of the model card
   int true_positives;  // centre within 1 m, of the 162 held-out vehicles
   bool meets_target;   // recall >= 0.9 at 1 m
+  std::string name;    // test name
 };
+
+void PrintTo(const CardFigures& c, std::ostream* os) { *os << c.name; }
 
 class ShippedModels : public ::testing::TestWithParam<CardFigures> {};
 
 TEST_P(ShippedModels, HeldOutRecallIsTheModelCards) {
   const CardFigures& card = GetParam();
+  if (card.params.find("precision=bf16") != std::string::npos &&
+      !lb::fcnn_precision_available(lb::FcnnPrecision::kBf16))
+    GTEST_SKIP() << "this CPU has no AVX512_BF16";
   const fs::path model = fs::path(kSrc) / "models" / card.model;
   ASSERT_TRUE(fs::exists(model)) << model;
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
   if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
   // A folder per model: ctest runs the two in parallel processes.
-  const fs::path dir = kDir / card.model, data = dir / "eval", out = dir / "detect";
+  const fs::path dir = kDir / card.name, data = dir / "eval", out = dir / "detect";
   fs::remove_all(dir);
   lb::generate_dataset(lb::load_dataset_config(kSrc + "/datasets/fcnn_eval.yaml"), data);
   const std::string cmd = bin + " detect " + (data / "training" / "velodyne").string() + " --out " +
@@ -59,18 +67,24 @@ TEST_P(ShippedModels, HeldOutRecallIsTheModelCards) {
 }
 
 // The figures and thresholds of docs/models.md.
+const std::string kCompact =
+    "--param box=amodal --param objectness_thresh=0.5 --param confidence_thresh=0.5 "
+    "--param min_points=3";
+const std::string kFull =
+    "--param box=amodal --param objectness_thresh=0.65 --param confidence_thresh=0.5 "
+    "--param min_points=3";
 INSTANTIATE_TEST_SUITE_P(
     Cards, ShippedModels,
-    ::testing::Values(CardFigures{"fcnn_compact.onnx",
-                                  "--param box=amodal --param objectness_thresh=0.5 "
-                                  "--param confidence_thresh=0.5 --param min_points=3",
-                                  145, false},
-                      CardFigures{"fcnn_full.onnx",
-                                  "--param box=amodal --param objectness_thresh=0.65 "
-                                  "--param confidence_thresh=0.5 --param min_points=3",
-                                  148, true}),
-    [](const ::testing::TestParamInfo<CardFigures>& i) {
-      return i.param.model.substr(0, i.param.model.find('.'));
-    });
+    ::testing::Values(CardFigures{"fcnn_compact.onnx", kCompact, 145, false, "fcnn_compact"},
+                      CardFigures{"fcnn_full.onnx", kFull, 148, true, "fcnn_full"},
+                      CardFigures{"fcnn_compact.onnx", kCompact + " --param backend=opencv", 145,
+                                  false, "fcnn_compact_opencv"},
+                      CardFigures{"fcnn_full.onnx", kFull + " --param backend=opencv", 148, true,
+                                  "fcnn_full_opencv"},
+                      CardFigures{"fcnn_compact.onnx", kCompact + " --param precision=bf16", 144,
+                                  false, "fcnn_compact_bf16"},
+                      CardFigures{"fcnn_full.onnx", kFull + " --param precision=bf16", 148, true,
+                                  "fcnn_full_bf16"}),
+    [](const ::testing::TestParamInfo<CardFigures>& i) { return i.param.name; });
 
 }  // namespace

@@ -89,6 +89,19 @@ TEST(FcnnOneDnn, SizeChangesRebuildAndReuseGivesTheSameOutput) {
   EXPECT_EQ(out.data, first);  // the same plan again: bit-identical
 }
 
+// Runs give byte-identical outputs whatever the thread count (docs/reliability.md,
+// "Determinism across threads"), at the paper's 672 cells.
+TEST(FcnnOneDnn, ThreadCountDoesNotChangeTheOutput) {
+  const lb::FcnnArchitecture arch = lb::fcnn_architecture(lb::FcnnVariant::kCompact, 6);
+  lb::FcnnNet dnnl = build(arch, lb::random_fcnn_weights(arch, 4), lb::FcnnBackend::kOneDnn);
+  const lb::FcnnFeatures f = features(672, 70.0, 29000, 23);
+  lb::set_fcnn_threads(1);
+  const lb::FcnnRawOutput one = dnnl.forward(f);
+  lb::set_fcnn_threads(2);
+  const lb::FcnnRawOutput two = dnnl.forward(f);
+  EXPECT_EQ(one.data, two.data);
+}
+
 TEST(FcnnOneDnn, EmptyFrameMatchesOpenCv) {
   const lb::FcnnArchitecture arch = lb::fcnn_architecture(lb::FcnnVariant::kCompact, 6);
   const lb::FcnnWeights w = lb::random_fcnn_weights(arch, 8);

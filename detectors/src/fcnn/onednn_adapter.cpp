@@ -24,6 +24,7 @@
 
 #include <atomic>
 #include <dnnl.hpp>
+#include <functional>
 #include <lb/core/error.hpp>
 #include <map>
 #include <optional>
@@ -134,6 +135,10 @@ class OneDnnNet final : public FcnnNet::Impl {
   memory conv(const FcnnLayer& l, const memory& src, int kernel, int pad_l, int pad_r, int oc,
               Dt dst_dt, Plan& plan);
   void reorder(const memory& src, const memory& dst, Plan& plan);
+  using ViewFn = std::function<memory::desc(int a, int b, memory::dim* offset)>;
+  std::vector<std::pair<memory, memory::dim>> shuffle(const Phases& p, Dt dt, char* base,
+                                                      const ViewFn& view, Plan& plan);
+  memory concat(const memory& enc, const Phases& p, Plan& plan);
   memory put_weights(const memory::desc& user, const memory::desc& want, const float* data);
 
   FcnnArchitecture arch_;
@@ -198,6 +203,42 @@ memory OneDnnNet::conv(const FcnnLayer& l, const memory& src_in, int kernel, int
   return dst;
 }
 
+// The four reorders that put a deconvolution's phases in place: phase (a, b) into
+// `view(a, b, &offset)` at `base` + offset elements (base == nullptr: views without storage yet,
+// the caller's output). Returns the destination views with their offsets [bytes].
+std::vector<std::pair<memory, memory::dim>> OneDnnNet::shuffle(const Phases& p, Dt dt, char* base,
+                                                               const ViewFn& view, Plan& plan) {
+  const auto esize = static_cast<memory::dim>(memory::data_type_size(dt));
+  char* raw = static_cast<char*>(p.raw.get_data_handle());
+  std::vector<std::pair<memory, memory::dim>> views;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      memory::dim from = 0, to = 0;
+      const memory::desc src = phase_view(p, dt, a, b, &from);
+      const memory::desc dst_md = view(a, b, &to);
+      memory dst = base ? memory(dst_md, engine_, base + to * esize)
+                        : memory(dst_md, engine_, DNNL_MEMORY_NONE);
+      reorder(memory(src, engine_, raw + from * esize), dst, plan);
+      views.emplace_back(dst, to * esize);
+    }
+  return views;
+}
+
+// concat(encoder map, deconvolution) as one NHWC buffer, each written into its half.
+memory OneDnnNet::concat(const memory& enc, const Phases& p, Plan& plan) {
+  const memory::dim c = 2 * p.oc, h = 2 * p.h, w = 2 * p.w;
+  memory buf(nhwc(static_cast<int>(c), static_cast<int>(h), static_cast<int>(w), dt_), engine_);
+  char* base = static_cast<char*>(buf.get_data_handle());
+  reorder(enc,
+          memory(memory::desc({1, p.oc, h, w}, dt_, Dims{h * w * c, 1, w * c, c}), engine_, base),
+          plan);
+  const auto esize = static_cast<memory::dim>(memory::data_type_size(dt_));
+  shuffle(
+      p, dt_, base + p.oc * esize,
+      [&](int a, int b, memory::dim* off) { return nhwc_phase_view(p, c, dt_, a, b, off); }, plan);
+  return buf;
+}
+
 Plan OneDnnNet::make_plan(int channels, int rows, int cols) {
   Plan plan;
   plan.channels = channels, plan.rows = rows, plan.cols = cols;
@@ -210,42 +251,19 @@ Plan OneDnnNet::make_plan(int channels, int rows, int cols) {
           conv(l, maps.at(l.inputs[0]), l.kernel, l.pad, l.pad, l.out_channels, dt_, plan);
     } else if (l.kind == FcnnLayerKind::kDeconv) {
       const memory& src = maps.at(l.inputs[0]);
-      const Dims& in = src.get_desc().dims();
       const bool last = l.name == arch_.output_name;  // writes float, whatever the precision
-      Phases p;
-      p.h = static_cast<int>(in[2]), p.w = static_cast<int>(in[3]), p.oc = l.out_channels;
+      Phases& p = phases[l.name];
+      p.h = static_cast<int>(src.get_desc().dims()[2]);
+      p.w = static_cast<int>(src.get_desc().dims()[3]);
+      p.oc = l.out_channels;
       p.raw = conv(l, src, 2, 1, 1, 4 * l.out_channels, last ? Dt::f32 : dt_, plan);
-      if (last) {
-        for (int a = 0; a < 2; ++a)
-          for (int b = 0; b < 2; ++b) {
-            memory::dim from = 0, to = 0;
-            const memory::desc src = phase_view(p, Dt::f32, a, b, &from);
-            memory dst(nchw_phase_view(p, Dt::f32, a, b, &to), engine_, DNNL_MEMORY_NONE);
-            reorder(memory(src, engine_, static_cast<float*>(p.raw.get_data_handle()) + from), dst,
-                    plan);
-            plan.user_out.emplace_back(dst, to * static_cast<memory::dim>(sizeof(float)));
-          }
-      }
-      phases[l.name] = p;
-    } else {  // concat(encoder map, deconvolution): one NHWC buffer, each written into its half
-      const Phases& p = phases.at(l.inputs[1]);
-      const memory& enc = maps.at(l.inputs[0]);
-      const memory::dim c = 2 * p.oc, h = 2 * p.h, w = 2 * p.w;
-      memory buf(nhwc(static_cast<int>(c), static_cast<int>(h), static_cast<int>(w), dt_), engine_);
-      char* base = static_cast<char*>(buf.get_data_handle());
-      const memory::desc first({1, p.oc, h, w}, dt_, Dims{h * w * c, 1, w * c, c});
-      reorder(enc, memory(first, engine_, base), plan);
-      const auto esize = static_cast<memory::dim>(memory::data_type_size(dt_));
-      char* raw = static_cast<char*>(p.raw.get_data_handle());
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b) {
-          memory::dim from = 0, to = 0;
-          const memory::desc src = phase_view(p, dt_, a, b, &from);
-          const memory::desc dst = nhwc_phase_view(p, c, dt_, a, b, &to);
-          reorder(memory(src, engine_, raw + from * esize),
-                  memory(dst, engine_, base + (to + p.oc) * esize), plan);
-        }
-      maps[l.name] = buf;
+      if (last)
+        plan.user_out = shuffle(
+            p, Dt::f32, nullptr,
+            [&](int a, int b, memory::dim* off) { return nchw_phase_view(p, Dt::f32, a, b, off); },
+            plan);
+    } else {
+      maps[l.name] = concat(maps.at(l.inputs[0]), phases.at(l.inputs[1]), plan);
     }
   }
   if (plan.user_out.empty())

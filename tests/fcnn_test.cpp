@@ -335,5 +335,18 @@ TEST(FcnnDetector, RunsFromAModelFileWithStageTimings) {
   }
   lb::LidarFrame empty;
   EXPECT_TRUE(det->detect(empty).obstacles.empty());
+  // The detector's buffers are reused from frame to frame: a frame after others gives what a
+  // fresh detector gives.
+  auto fresh = lb::detector_registry().create("fcnn", {{"model", (dir / "c.onnx").string()},
+                                                       {"grid", "64"},
+                                                       {"range_m", "6.4"},
+                                                       {"objectness_thresh", "0"},
+                                                       {"confidence_thresh", "0"}});
+  const lb::DetectionResult again = det->detect(frame), first = fresh->detect(frame);
+  ASSERT_EQ(again.obstacles.size(), first.obstacles.size());
+  for (std::size_t i = 0; i < first.obstacles.size(); ++i) {
+    EXPECT_EQ(again.obstacles[i].point_indices, first.obstacles[i].point_indices);
+    EXPECT_EQ(again.obstacles[i].centre, first.obstacles[i].centre);
+  }
   fs::remove_all(dir);
 }

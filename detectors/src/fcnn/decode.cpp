@@ -19,13 +19,18 @@ FcnnMaps make_fcnn_maps(int rows, int cols) {
 // deconv0 and multiplies objectness by the input's non-empty channel; done here on the CPU so
 // the model file ends at deconv0.
 FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features) {
+  FcnnMaps m;
+  decode_fcnn_output(raw, features, m);
+  return m;
+}
+
+void decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features, FcnnMaps& m) {
   if (raw.rows != features.rows || raw.cols != features.cols ||
       raw.data.size() != static_cast<std::size_t>(kFcnnOutputChannels) * raw.rows * raw.cols)
     throw std::invalid_argument("fcnn: output and features differ in size");
-  FcnnMaps m;
   m.rows = raw.rows;
   m.cols = raw.cols;
-  m.data = raw.data;
+  m.data.assign(raw.data.begin(), raw.data.end());
   const std::size_t plane = static_cast<std::size_t>(m.rows) * m.cols;
   const float* nonempty = features.data.data() + features.nonempty_channel() * plane;
   float* obj = m.data.data() + kChObjectness * plane;
@@ -34,7 +39,6 @@ FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& featur
     float* v = m.data.data() + ch * plane;
     for (std::size_t i = 0; i < plane; ++i) v[i] = sigmoid(v[i]);
   }
-  return m;
 }
 
 }  // namespace lb

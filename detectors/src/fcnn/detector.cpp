@@ -96,14 +96,16 @@ DetectionResult FcnnDetector::detect(const LidarFrame& frame) {
 DetectionResult FcnnDetector::detect_points(const std::vector<LidarPoint>& points) {
   DetectionResult result;
   auto t0 = Clock::now();
-  const FcnnFeatures features = fcnn_features(points, config_.grid);
+  fcnn_features(points, config_.grid, features_);
+  const FcnnFeatures& features = features_;
   result.timings.push_back({"features", ms_since(t0)});
   t0 = Clock::now();
   if (config_.mirror_passes == 1)
     net_.forward(features, raw_);
   else
     raw_ = forward_mirror_averaged(net_, features, config_.mirror_passes);
-  const FcnnMaps maps = decode_fcnn_output(raw_, features);
+  decode_fcnn_output(raw_, features, maps_);
+  const FcnnMaps& maps = maps_;
   result.timings.push_back({"inference", ms_since(t0)});
   t0 = Clock::now();
   const std::vector<FcnnCluster> clusters =

@@ -79,8 +79,14 @@ void fill_constant_channels(FcnnFeatures& f, const ChannelLayout& ch, const Fcnn
 }  // namespace
 
 FcnnFeatures fcnn_features(const std::vector<LidarPoint>& points, const FcnnGridConfig& grid) {
-  validate(grid);
   FcnnFeatures f;
+  fcnn_features(points, grid, f);
+  return f;
+}
+
+void fcnn_features(const std::vector<LidarPoint>& points, const FcnnGridConfig& grid,
+                   FcnnFeatures& f) {
+  validate(grid);
   f.channels = grid.channels;
   f.rows = f.cols = grid.cells;
   const std::size_t plane = static_cast<std::size_t>(f.rows) * f.cols;
@@ -119,7 +125,6 @@ FcnnFeatures fcnn_features(const std::vector<LidarPoint>& points, const FcnnGrid
     nonempty[i] = 1.0f;
   }
   fill_constant_channels(f, ch, grid);
-  return f;
 }
 
 }  // namespace lb

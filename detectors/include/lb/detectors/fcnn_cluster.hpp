@@ -41,6 +41,8 @@ FcnnMaps make_fcnn_maps(int rows, int cols);
 
 // Applies the sigmoids (objectness, confidence, classes) and the non-empty mask.
 FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features);
+// The same into `out`, whose storage is reused from frame to frame.
+void decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features, FcnnMaps& out);
 
 // Test-time mirrors (mirror.cpp). The features of the grid mirrored along its rows (x -> -x)
 // and/or columns (y -> -y); only `data` is filled, which is all FcnnNet::forward reads.

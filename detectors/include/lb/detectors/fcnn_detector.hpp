@@ -23,7 +23,10 @@ class FcnnDetector : public Detector {
   DetectionResult detect_points(const std::vector<LidarPoint>& points);
   FcnnConfig config_;
   FcnnNet net_;
-  FcnnRawOutput raw_;  // the network's output, its storage reused from frame to frame
+  // Per-frame buffers, their storage reused from frame to frame: no frame-sized allocation.
+  FcnnFeatures features_;
+  FcnnRawOutput raw_;
+  FcnnMaps maps_;
 };
 
 // Turns Cluster2D output into obstacles (sensor frame) with the configured box builder; the

@@ -61,6 +61,9 @@ Eigen::Vector2d fcnn_cell_centre(int row, int col, const FcnnGridConfig& grid);
 // Throws std::invalid_argument for a bad grid (cells not a positive multiple of 32, channels not
 // 6 or 8, range or z limits not increasing).
 FcnnFeatures fcnn_features(const std::vector<LidarPoint>& points, const FcnnGridConfig& grid);
+// The same into `out`, whose storage is reused from frame to frame.
+void fcnn_features(const std::vector<LidarPoint>& points, const FcnnGridConfig& grid,
+                   FcnnFeatures& out);
 
 void validate(const FcnnGridConfig& grid);
 

@@ -13,10 +13,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/detectors/fcnn_config.hpp>
 #include <lb/scenarios/bench_report.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <memory>
@@ -155,6 +157,10 @@ ScenarioRunCost run_scenario_child(const fs::path& tmp, bool quick) {
 }
 
 void bench_command(const BenchArgs& a) {
+  // The children's libgomp (the FCNN's oneDNN backend) sleeps rather than spins between layers
+  // unless the caller chose otherwise: the ./lidarbench script's setting, for suites started
+  // from build/bin directly (docs/performance.md, "FCNN inference backends").
+  setenv("OMP_WAIT_POLICY", "passive", 0);
   const fs::path dir = bin_dir();
   check_binaries(dir);
   const fs::path tmp = fs::temp_directory_path() / ("lidarbench_bench_" + std::to_string(getpid()));
@@ -173,9 +179,11 @@ void bench_command(const BenchArgs& a) {
       a.quick ? "quick" : "full", cores, in.lidar.mhz_per_cpu);
   std::fputs(format_bench_table(f).c_str(), stdout);
   if (!a.json.empty()) {
-    write_file_atomic(a.json, bench_figures_json(f, {{"mode", a.quick ? "quick" : "full"},
-                                                     {"run_default_scenario", in.run->scenario},
-                                                     {"machine_cores", std::to_string(cores)}}));
+    write_file_atomic(a.json,
+                      bench_figures_json(f, {{"mode", a.quick ? "quick" : "full"},
+                                             {"run_default_scenario", in.run->scenario},
+                                             {"fcnn_backend", to_string(FcnnConfig{}.backend)},
+                                             {"machine_cores", std::to_string(cores)}}));
     std::printf("wrote %s\n", a.json.c_str());
   }
   fs::remove_all(tmp);

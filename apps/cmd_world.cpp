@@ -5,11 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <lb/core/pose.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sim/mesh_io.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 
@@ -18,9 +20,10 @@ namespace {
 
 struct WorldExportOptions {
   std::string track = "monza";  // name under sim/tracks/ or a path
+  std::string scenario;         // "": the default world; else the scenario's track and world
   std::string out;              // .obj or .ply
   bool with_vehicles = false;
-  std::uint64_t seed = WorldConfig{}.seed;
+  std::optional<std::uint64_t> seed;  // the world's seed (default: WorldConfig's, the scenario's)
 };
 
 // Each vehicle kind parked in a lane, 12 m apart from s = 40 m, in world coordinates.
@@ -43,14 +46,28 @@ TriangleMesh vehicles_on_track(const Track& track) {
 }
 
 void run_world_export(const WorldExportOptions& o) {
-  const Track track = load_track(o.track);
   WorldConfig cfg;
-  cfg.seed = o.seed;
-  TriangleMesh mesh = build_world_mesh(track, cfg);
-  if (o.with_vehicles) mesh.append(vehicles_on_track(track));
+  std::string track_name = o.track;
+  if (!o.scenario.empty()) {
+    const ScenarioConfig sc = load_scenario_file(o.scenario);
+    cfg = sc.world;
+    track_name = sc.track;
+  }
+  if (o.seed) cfg.seed = *o.seed;
+  const Track track = load_track(track_name);
+  World world = build_world(track, cfg);
+  TriangleMesh& mesh = world.mesh;
+  std::vector<MeshGroup> groups;  // one `o`/`g` per family, so a 3D tool can pick them
+  for (const FamilyRange& f : world.families)
+    groups.push_back({to_string(f.family), f.first_triangle, f.end_triangle});
+  if (o.with_vehicles) {
+    const auto first = static_cast<std::uint32_t>(mesh.triangles.size());
+    mesh.append(vehicles_on_track(track));
+    groups.push_back({"vehicles", first, static_cast<std::uint32_t>(mesh.triangles.size())});
+  }
   const std::filesystem::path parent = std::filesystem::path(o.out).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
-  write_mesh(mesh, o.out);
+  write_mesh(mesh, o.out, groups);
   spdlog::info("wrote {} ({} vertices, {} triangles)", o.out, mesh.vertices.size(),
                mesh.triangles.size());
 }
@@ -62,14 +79,20 @@ void add_world_commands(CLI::App& root) {
   world->require_subcommand(1);
   auto opts = std::make_shared<WorldExportOptions>();
   CLI::App* exp = world->add_subcommand(
-      "export", "Write the world mesh (road, barriers, overpass, ...) as OBJ (+.mtl) or PLY");
+      "export",
+      "Write the world mesh (road, barriers, park, buildings, ...) as OBJ (+.mtl; an `o`/`g` "
+      "per family) or PLY");
   exp->add_option("--track", opts->track, "Track name under sim/tracks/ or a track YAML path")
       ->capture_default_str();
   exp->add_option("--out", opts->out, "Output file; the format follows the extension (.obj, .ply)")
       ->required();
   exp->add_flag("--with-vehicles", opts->with_vehicles,
                 "Add one of each vehicle mesh on the main straight (from s = 40 m)");
-  exp->add_option("--seed", opts->seed, "Seed of the tree placement")->capture_default_str();
+  exp->add_option("--scenario", opts->scenario,
+                  "Take the track and the `world` block (and seed) of this scenario");
+  exp->add_option("--seed", opts->seed,
+                  "Seed of the world's random placement (default " +
+                      std::to_string(WorldConfig{}.seed) + ", or the scenario's)");
   exp->callback([opts] { run_world_export(*opts); });
 }
 

@@ -198,6 +198,14 @@ std::vector<BadCase> bad_cases() {
       scenario("weather_unknown_key", std::string(kScenario) + "weather: {snow_mmph: 5}\n",
                ":20: field 'weather.snow_mmph': unknown key (known: rain_rate_mmph, "
                "visibility_m, wet_road)\n"),
+      scenario("world_tree_rows", std::string(kScenario) + "world: {vegetation: {tree_rows: 9}}\n",
+               ":20: field 'world.vegetation.tree_rows': must be in [0, 8]\n"),
+      scenario("world_pass_probability",
+               std::string(kScenario) + "world: {catch_fences: {pass_probability: 1.5}}\n",
+               ":20: field 'world.catch_fences.pass_probability': must be in [0"),
+      scenario("world_unknown_key", std::string(kScenario) + "world: {trees: false}\n",
+               ":20: field 'world.trees': unknown key (known: buildings, catch_fences, "
+               "marshal_posts, overpass, poles, runoff, seed, signs, vegetation)\n"),
       scenario("complex_key", std::string(kScenario) + "? [a, b]\n: 1\n",
                ":20: field '(top level)': keys must be plain names"),
       scenario("complex_detector_param_key",

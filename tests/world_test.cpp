@@ -112,9 +112,10 @@ TEST(World, DrivingAreaIsClear) {
 
 TEST(World, HasEveryKindOfSurface) {
   const auto n = material_counts(monza().mesh);
-  for (Material m : {Material::kAsphalt, Material::kPaint, Material::kKerb, Material::kGrass,
-                     Material::kGravel, Material::kConcrete, Material::kMetal, Material::kSign,
-                     Material::kVegetation, Material::kBuilding})
+  for (Material m :
+       {Material::kAsphalt, Material::kPaint, Material::kKerb, Material::kGrass, Material::kGravel,
+        Material::kConcrete, Material::kMetal, Material::kSign, Material::kVegetation,
+        Material::kBuilding, Material::kFence, Material::kVehicleBody})
     EXPECT_GT(n.count(m) ? n.at(m) : 0u, 0u) << lb::material_info(m).name;
   EXPECT_EQ(n.count(Material::kUnknown), 0u);
 }
@@ -169,7 +170,8 @@ TEST(World, StaticObjectsHaveIdsClassesAndTightBoxes) {
             << lb::to_string(o.cls) << " " << o.id;
   }
   EXPECT_LE(end, w.world.mesh.triangles.size());
-  for (const char* c : {"barrier", "wall", "pole", "sign", "tree", "building", "overpass_support"})
+  for (const char* c : {"barrier", "wall", "pole", "sign", "tree", "building", "overpass_support",
+                        "bush", "catch_fence", "marshal_post", "parked_vehicle", "pit_wall"})
     EXPECT_GT(per_class[c], 0u) << c;
   // One object per barrier segment, not a whole run of them: about a station step long (5 m
   // on straights; a few segments where the layout clamps offsets reach 10 m).
@@ -196,7 +198,9 @@ TEST(World, SidewaysHitsAreLabelledWithTheObjectHit) {
     ASSERT_TRUE(hit.has_value()) << "s=" << s;
     ASSERT_GT(hit->label.object_id, 0u) << "s=" << s;
     const lb::StaticObject& o = w.world.objects.at(hit->label.object_id - 1);
-    EXPECT_TRUE(o.cls == lb::StaticClass::kBarrier || o.cls == lb::StaticClass::kWall) << s;
+    EXPECT_TRUE(o.cls == lb::StaticClass::kBarrier || o.cls == lb::StaticClass::kWall ||
+                o.cls == lb::StaticClass::kPitWall)
+        << s;
     EXPECT_TRUE(box_contains(o.box_world, origin + hit->range_m * left, 0.02)) << "s=" << s;
   }
   // The road below is no object.

@@ -20,10 +20,12 @@ LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
       device_(std::make_shared<EmbreeDevice>()),
       scanner_(cfg.lidar) {
   // 1. The static world, committed once.
-  WorldConfig world;
-  world.seed = cfg.seed;
+  const WorldConfig& world = cfg.world;
   World w = build_world(track, world);
-  scene_ = std::make_unique<EmbreeScene>(device_, w.mesh);
+  EmbreeSceneOptions scene_options;
+  scene_options.fence_pass_probability = world.catch_fences.pass_probability;
+  scene_options.fence_seed = world.seed;
+  scene_ = std::make_unique<EmbreeScene>(device_, w.mesh, scene_options);
   scene_->set_world_objects(w.triangle_objects());  // LidarPoint::object_id of each return
   static_objects_ = std::move(w.objects);
   // 2. Every vehicle but the ego as an instance (the roof sensor does not see its own car).

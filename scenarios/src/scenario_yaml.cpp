@@ -7,6 +7,7 @@
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
+#include <lb/scenarios/world_yaml.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 #include <set>
 #include <stdexcept>
@@ -298,6 +299,9 @@ ScenarioConfig load_scenario_file(const std::string& path, FieldLog* log) {
   // The atmosphere is the scene's, not the sensor's; only the LiDAR model sees it so far.
   if (f.has("weather")) read_weather(f.child("weather"), cfg.lidar.weather);
   f.node("weather");
+  cfg.world.seed = cfg.seed;  // the block's own seed, if any, replaces it
+  if (f.has("world")) read_world(f.child("world"), cfg.world);
+  f.node("world");
   if (cfg.outputs.kitti_tracking && !cfg.lidar_enabled)
     f.child("outputs").fail("kitti_tracking", "needs a sensors.lidar block");
   if (cfg.outputs.mcap && !cfg.lidar_enabled)

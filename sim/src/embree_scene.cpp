@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstring>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
 #include <lb/sim/embree_scene.hpp>
@@ -12,8 +13,11 @@ void error_callback(void*, RTCError code, const char* message) {
   spdlog::error("embree error {}: {}", static_cast<int>(code), message ? message : "");
 }
 
-// Uploads a mesh as a committed triangle geometry of `scene`; returns its geometry id.
-unsigned attach_mesh(RTCDevice device, RTCScene scene, const TriangleMesh& mesh) {
+// Uploads a mesh (only the triangles listed in `subset`, when given) as a committed triangle
+// geometry of `scene`; returns its geometry id.
+unsigned attach_mesh(RTCDevice device, RTCScene scene, const TriangleMesh& mesh,
+                     const std::vector<std::uint32_t>* subset = nullptr,
+                     RTCFilterFunctionN filter = nullptr, void* user = nullptr) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
@@ -22,11 +26,16 @@ unsigned attach_mesh(RTCDevice device, RTCScene scene, const TriangleMesh& mesh)
     v[3 * i + 1] = mesh.vertices[i].y();
     v[3 * i + 2] = mesh.vertices[i].z();
   }
-  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                           RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                           mesh.triangles.size()));
-  for (size_t i = 0; i < mesh.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) t[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
+  const size_t n = subset ? subset->size() : mesh.triangles.size();
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      t[3 * i + k] = static_cast<unsigned>(mesh.triangles[subset ? (*subset)[i] : i][k]);
+  if (filter) {
+    rtcSetGeometryUserData(geom, user);
+    rtcSetGeometryIntersectFilterFunction(geom, filter);
+  }
   rtcCommitGeometry(geom);
   const unsigned id = rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
@@ -39,7 +48,43 @@ void to_embree(const Pose& T, float out[12]) {  // RTC_FORMAT_FLOAT3X4_COLUMN_MA
     for (int r = 0; r < 3; ++r) out[3 * c + r] = static_cast<float>(M(r, c));
 }
 
+std::uint64_t mix64(std::uint64_t z) {  // splitmix64's finaliser
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t bits(float f) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
 }  // namespace
+
+double fence_draw(std::uint64_t seed, const float org[3], const float dir[3], unsigned prim_id) {
+  std::uint64_t h = mix64(seed ^ 0x6A09E667F3BCC909ull);
+  for (int k = 0; k < 3; ++k) h = mix64(h ^ (bits(org[k]) << 32 | bits(dir[k])));
+  h = mix64(h ^ prim_id);
+  return double(h >> 11) * 0x1.0p-53;
+}
+
+// Rejects the candidate hits on the fence that the ray passes (valid[i] = 0: Embree goes on
+// to whatever lies behind).
+void EmbreeScene::filter_fence(const RTCFilterFunctionNArguments* args) {
+  const auto* p = static_cast<const FenceFilter*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const float org[3] = {RTCRayN_org_x(args->ray, args->N, i),
+                          RTCRayN_org_y(args->ray, args->N, i),
+                          RTCRayN_org_z(args->ray, args->N, i)};
+    const float dir[3] = {RTCRayN_dir_x(args->ray, args->N, i),
+                          RTCRayN_dir_y(args->ray, args->N, i),
+                          RTCRayN_dir_z(args->ray, args->N, i)};
+    if (fence_draw(p->seed, org, dir, RTCHitN_primID(args->hit, args->N, i)) < p->pass_probability)
+      args->valid[i] = 0;
+  }
+}
 
 EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice("threads=1")) {
   if (!device_) throw RuntimeError("embree: cannot create a device");
@@ -61,7 +106,7 @@ EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMes
     world_ = rtcNewScene(device_->get());
     rtcSetSceneFlags(world_, robust);
     rtcSetSceneBuildQuality(world_, options_.world_quality);
-    world_geom_id_ = attach_mesh(device_->get(), world_, world);
+    attach_world(world);
     rtcCommitScene(world_);
     if (options_.layout == SceneLayout::kCombined) {  // the world as an identity instance
       RTCGeometry inst = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_INSTANCE);
@@ -75,6 +120,22 @@ EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const TriangleMes
     }
   }
   rtcCommitScene(top_);
+}
+
+void EmbreeScene::attach_world(const TriangleMesh& world) {
+  for (std::uint32_t i = 0; i < world.triangles.size(); ++i)
+    (world.materials[i] == Material::kFence ? fence_prims_ : world_prims_).push_back(i);
+  if (fence_prims_.empty()) {  // one geometry, primID = triangle
+    world_prims_.clear();
+    world_geom_id_ = attach_mesh(device_->get(), world_, world);
+    return;
+  }
+  fence_filter_ = {options_.fence_pass_probability, options_.fence_seed};
+  if (!world_prims_.empty())
+    world_geom_id_ = attach_mesh(device_->get(), world_, world, &world_prims_);
+  fence_geom_id_ =
+      attach_mesh(device_->get(), world_, world, &fence_prims_,
+                  fence_filter_.pass_probability > 0.0 ? filter_fence : nullptr, &fence_filter_);
 }
 
 EmbreeScene::~EmbreeScene() {
@@ -135,9 +196,15 @@ const EmbreeScene::Actor* EmbreeScene::find_by_instance(unsigned inst_id) const 
 
 HitLabel EmbreeScene::label(unsigned geom_id, unsigned prim_id, unsigned inst_id) const {
   if (inst_id == RTC_INVALID_GEOMETRY_ID || inst_id == world_inst_id_) {
-    if (geom_id != world_geom_id_ || prim_id >= world_materials_.size()) return {};
-    return {0, world_materials_[prim_id],
-            prim_id < world_objects_.size() ? world_objects_[prim_id] : 0u};
+    std::size_t tri = world_materials_.size();  // none
+    if (geom_id == world_geom_id_)
+      tri = world_prims_.empty()            ? prim_id
+            : prim_id < world_prims_.size() ? world_prims_[prim_id]
+                                            : tri;
+    else if (geom_id == fence_geom_id_ && prim_id < fence_prims_.size())
+      tri = fence_prims_[prim_id];
+    if (tri >= world_materials_.size()) return {};
+    return {0, world_materials_[tri], tri < world_objects_.size() ? world_objects_[tri] : 0u};
   }
   const Actor* a = find_by_instance(inst_id);
   if (!a) return {};

@@ -21,6 +21,8 @@ const MaterialInfo& material_info(Material m) {
       {"vehicle_glass", 0.05, false},
       {"tyre", 0.04, false},
       {"plate", 0.90, true},
+      // Galvanised wire (~0.5) covering part of the footprint of a beam that returns from it.
+      {"fence", 0.25, false},
   }};
   const auto i = static_cast<size_t>(m);
   return table[i < table.size() ? i : 0];

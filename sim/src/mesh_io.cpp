@@ -1,4 +1,5 @@
 // OBJ and PLY export of triangle meshes with per-face materials (and OBJ re-import).
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -14,10 +15,14 @@ namespace {
 
 constexpr size_t kMaterialCount = static_cast<size_t>(Material::kCount);
 
-// Triangle indices grouped by material, in material order (one `usemtl` per group).
-std::array<std::vector<size_t>, kMaterialCount> faces_by_material(const TriangleMesh& mesh) {
+// Triangle indices grouped by material, in material order (one `usemtl` per group), of the
+// triangles `take` accepts (all by default).
+template <class Take>
+std::array<std::vector<size_t>, kMaterialCount> faces_by_material(const TriangleMesh& mesh,
+                                                                  Take take) {
   std::array<std::vector<size_t>, kMaterialCount> groups;
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    if (!take(i)) continue;
     const auto m = i < mesh.materials.size() ? static_cast<size_t>(mesh.materials[i]) : 0;
     groups[m < kMaterialCount ? m : 0].push_back(i);
   }
@@ -91,13 +96,32 @@ Eigen::Vector3i material_colour(Material m) {
       {40, 60, 90},     // vehicle glass
       {20, 20, 20},     // tyre
       {255, 255, 200},  // plate
+      {120, 125, 130},  // fence
   }};
   const auto i = static_cast<size_t>(m);
   const auto& c = colours[i < kMaterialCount ? i : 0];
   return {c[0], c[1], c[2]};
 }
 
-void write_obj(const TriangleMesh& mesh, const std::string& path) {
+namespace {
+
+template <class Take>
+void write_faces(std::ostream& out, const TriangleMesh& mesh, Take take) {
+  const auto groups = faces_by_material(mesh, take);
+  for (size_t m = 0; m < kMaterialCount; ++m) {
+    if (groups[m].empty()) continue;
+    out << "usemtl " << material_info(static_cast<Material>(m)).name << "\n";
+    for (size_t i : groups[m]) {
+      const auto& t = mesh.triangles[i];
+      out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+void write_obj(const TriangleMesh& mesh, const std::string& path,
+               const std::vector<MeshGroup>& groups) {
   const std::filesystem::path obj(path);
   std::filesystem::path mtl = obj;
   mtl.replace_extension(".mtl");
@@ -111,13 +135,19 @@ void write_obj(const TriangleMesh& mesh, const std::string& path) {
     std::snprintf(buf, sizeof(buf), "v %.4f %.4f %.4f\n", v.x(), v.y(), v.z());
     out << buf;
   }
-  const auto groups = faces_by_material(mesh);
-  for (size_t m = 0; m < kMaterialCount; ++m) {
-    if (groups[m].empty()) continue;
-    out << "usemtl " << material_info(static_cast<Material>(m)).name << "\n";
-    for (size_t i : groups[m]) {
-      const auto& t = mesh.triangles[i];
-      out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << "\n";
+  if (groups.empty()) {
+    write_faces(out, mesh, [](size_t) { return true; });
+  } else {
+    std::vector<char> grouped(mesh.triangles.size(), 0);
+    for (const MeshGroup& g : groups) {
+      out << "o " << g.name << "\ng " << g.name << "\n";
+      const size_t end = std::min<size_t>(g.end_triangle, mesh.triangles.size());
+      for (size_t i = g.first_triangle; i < end; ++i) grouped[i] = 1;
+      write_faces(out, mesh, [&](size_t i) { return i >= g.first_triangle && i < end; });
+    }
+    if (std::find(grouped.begin(), grouped.end(), 0) != grouped.end()) {
+      out << "o other\ng other\n";
+      write_faces(out, mesh, [&](size_t i) { return !grouped[i]; });
     }
   }
   if (!out) throw RuntimeError("cannot write " + path);
@@ -185,9 +215,10 @@ TriangleMesh read_obj(const std::string& path) {
   return mesh;
 }
 
-void write_mesh(const TriangleMesh& mesh, const std::string& path) {
+void write_mesh(const TriangleMesh& mesh, const std::string& path,
+                const std::vector<MeshGroup>& groups) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".obj" || ext == ".OBJ") return write_obj(mesh, path);
+  if (ext == ".obj" || ext == ".OBJ") return write_obj(mesh, path, groups);
   if (ext == ".ply" || ext == ".PLY") return write_ply(mesh, path, true);
   throw ConfigError(path, 0, "extension", "a mesh file must end in .obj or .ply");
 }

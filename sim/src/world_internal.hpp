@@ -2,6 +2,7 @@
 // Shared by the world_*.cpp generators: stations along s and the lateral layout of each side.
 #include <Eigen/Core>
 #include <algorithm>
+#include <lb/sim/track.hpp>
 #include <lb/sim/world.hpp>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct SideLayout {
   double barrier_m = 0.0;  // barrier's road face
   double wall_m = 0.0;     // wall's road face
   bool kerb = false;       // a kerb on the segment from this station to the next
+  bool pit = false;        // beside the pit building: pit wall and pit lane, no outer wall
 };
 
 struct Layout {
@@ -52,6 +54,25 @@ inline Eigen::Vector3f at(const Layout& L, size_t i, int k, double d_m, double z
 // The station at or just before s (wrapped into the lap).
 size_t station_at(const Layout& L, double s_m);
 
+// An s range [from, to) that may wrap past the lap end.
+inline bool in_range(double s, double from, double to, double len) {
+  const double span = wrap_s(to - from, len), off = wrap_s(s - from, len);
+  return off < span;
+}
+
+// Whether s on `side` (+1 left) lies within `margin` of a building (of the overpass too).
+bool near_building(const Layout& L, const WorldConfig& cfg, double s, int side, double margin);
+bool near_structure(const Layout& L, const WorldConfig& cfg, double s, int side, double margin);
+
+// Whether the barrier or pit wall (the wall: `wall` true) segment from station i on side k is
+// built (world_roadside.cpp's rule: clear of every road edge, not folded back; no wall beside
+// the pits).
+bool barrier_segment_built(const Layout& L, const WorldConfig& cfg, int k, size_t i, bool wall);
+
+// How far a ground point lies behind the barrier's back face of the part of the track it is
+// nearest to [m] (negative in front of it).
+double behind_barrier_m(const Layout& L, const WorldConfig& cfg, const Eigen::Vector2d& p);
+
 // Distance [m] from a ground point to the nearest road edge (negative on the road).
 double road_clearance_m(const Layout& L, const Eigen::Vector2d& p);
 
@@ -76,17 +97,34 @@ class ObjectLog {
   std::size_t first_ = 0;
 };
 
-// Generators, one per file.
-void add_road(TriangleMesh& m, const Layout& L, const WorldConfig& cfg);    // world_road.cpp
-void add_ground(TriangleMesh& m, const Layout& L, const WorldConfig& cfg);  // world_road.cpp
+// A random stream of its own per family (and side), so that turning one family off or
+// changing its density leaves every other family's draws as they were.
+std::uint64_t family_seed(std::uint64_t seed, WorldFamily family, int side);
+
+// Generators, by file. Each appends its family's triangles (and objects) to m.
+using Generator = void (*)(TriangleMesh&, const Layout&, const WorldConfig&, ObjectLog&);
+void add_road(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog&);    // road
+void add_ground(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog&);  // road
 void add_barriers(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
+                  ObjectLog& log);  // world_roadside
+void add_walls(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
+               ObjectLog& log);  // world_roadside
+void add_pit_wall(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
                   ObjectLog& log);  // world_roadside
 void add_signs(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
                ObjectLog& log);  // world_roadside
 void add_poles(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
                ObjectLog& log);  // world_roadside
+void add_catch_fences(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
+                      ObjectLog& log);  // world_fences
 void add_trees(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
-               ObjectLog& log);  // world_scenery
+               ObjectLog& log);  // world_park
+void add_bushes(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
+                ObjectLog& log);  // world_park
+void add_marshal_posts(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
+                       ObjectLog& log);  // world_marshals
+void add_parked_vehicles(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
+                         ObjectLog& log);  // world_marshals
 void add_buildings(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,
                    ObjectLog& log);  // world_scenery
 void add_overpass(TriangleMesh& m, const Layout& L, const WorldConfig& cfg,

@@ -95,6 +95,13 @@ SideLayout side_layout(const Layout& L, const CurvatureTable& c, double corner_w
   return out;
 }
 
+bool in_pit(const WorldConfig& cfg, double s_m, int side, double lap_m) {
+  if (!cfg.pit.enabled || !cfg.buildings_enabled) return false;
+  for (const BuildingSpec& b : cfg.buildings)
+    if (b.pit && b.side == side && in_range(s_m, b.s_from_m, b.s_to_m, lap_m)) return true;
+  return false;
+}
+
 }  // namespace
 
 Layout make_layout(const Track& track, const WorldConfig& cfg) {
@@ -114,7 +121,10 @@ Layout make_layout(const Track& track, const WorldConfig& cfg) {
     st.left = Eigen::Vector2d(-st.t.y(), st.t.x());
     st.kappa_1pm = ts.curvature_1pm;
     L.stations.push_back(st);
-    for (int k = 0; k < 2; ++k) L.side[k].push_back(side_layout(L, c, w[c.index(s)], s, k, cfg));
+    for (int k = 0; k < 2; ++k) {
+      L.side[k].push_back(side_layout(L, c, w[c.index(s)], s, k, cfg));
+      L.side[k].back().pit = in_pit(cfg, s, side_sign(k), track.length_m());
+    }
   }
   return L;
 }
@@ -128,6 +138,21 @@ size_t station_at(const Layout& L, double s_m) {
 
 double road_clearance_m(const Layout& L, const Eigen::Vector2d& p) {
   return std::abs(L.track->project(p).lateral_m) - L.half_width_m;
+}
+
+double behind_barrier_m(const Layout& L, const WorldConfig& cfg, const Eigen::Vector2d& p) {
+  const TrackProjection q = L.track->project(p);
+  const int k = side_index(q.lateral_m >= 0.0 ? 1 : -1);
+  const SideLayout& S = L.side[k][station_at(L, q.s_m)];
+  return std::abs(q.lateral_m) - std::min(S.barrier_m, S.max_offset_m) - cfg.barrier_thickness_m;
+}
+
+std::uint64_t family_seed(std::uint64_t seed, WorldFamily family, int side) {
+  // splitmix64 of (seed, family, side): streams far apart whatever the seed.
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (1 + 2 * std::uint64_t(family) + side);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
 
 void add_oriented_box(TriangleMesh& m, const Eigen::Vector2d& c, double heading_rad,

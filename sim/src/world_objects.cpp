@@ -22,6 +22,16 @@ const char* to_string(StaticClass c) {
       return "building";
     case StaticClass::kOverpassSupport:
       return "overpass_support";
+    case StaticClass::kBush:
+      return "bush";
+    case StaticClass::kCatchFence:
+      return "catch_fence";
+    case StaticClass::kMarshalPost:
+      return "marshal_post";
+    case StaticClass::kParkedVehicle:
+      return "parked_vehicle";
+    case StaticClass::kPitWall:
+      return "pit_wall";
   }
   return "unknown";
 }

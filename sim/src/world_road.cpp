@@ -46,7 +46,7 @@ void add_dash(TriangleMesh& m, const Track& track, double s0_m, double len_m, do
 
 }  // namespace
 
-void add_road(TriangleMesh& m, const Layout& L, const WorldConfig& cfg) {
+void add_road(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog&) {
   const double hw = L.half_width_m;
   for (size_t i = 0; i < L.stations.size(); ++i) {
     const size_t j = L.next(i);
@@ -81,29 +81,43 @@ void add_road(TriangleMesh& m, const Layout& L, const WorldConfig& cfg) {
   }
 }
 
-void add_ground(TriangleMesh& m, const Layout& L, const WorldConfig& cfg) {
+void add_ground(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog&) {
   const double z = cfg.ground_z_m, hw = L.half_width_m;
   for (int k = 0; k < 2; ++k) {
     const auto& S = L.side[k];
     const OffsetFn edge = [&](size_t) { return hw; };
     const OffsetFn verge = [&](size_t) { return hw + L.verge_m[k]; };
+    // Run-off: asphalt in chicanes; else a grass band and the gravel trap beyond it (or grass
+    // all the way without gravel traps).
+    const double band = cfg.gravel_runoff ? cfg.runoff_grass_band_m : 1e9;
+    const OffsetFn trap = [&](size_t i) {
+      return hw + L.verge_m[k] + (S[i].runoff_asphalt ? 0.0 : std::min(band, S[i].runoff_m));
+    };
     const OffsetFn runoff = [&](size_t i) { return hw + L.verge_m[k] + S[i].runoff_m; };
     const OffsetFn barrier = [&](size_t i) { return S[i].barrier_m; };
     const OffsetFn wall = [&](size_t i) { return S[i].wall_m; };
     const OffsetFn wall_back = [&](size_t i) { return S[i].wall_m + cfg.wall_thickness_m; };
     const OffsetFn outer = [&](size_t i) { return S[i].wall_m + cfg.outer_ground_m; };
     const MaterialFn grass = [](size_t i) { return fixed(Material::kGrass, i); };
-    const MaterialFn runoff_mat = [&](size_t i) {
+    const MaterialFn trap_mat = [&](size_t i) {
       return S[i].runoff_asphalt ? Material::kAsphalt : Material::kGravel;
     };
-    const auto has_runoff = [&](size_t i) {
-      return S[i].runoff_m > 0.05 || S[L.next(i)].runoff_m > 0.05;
+    // Beside the pits the ground behind the pit wall is the pit lane's asphalt.
+    const MaterialFn behind = [&](size_t i) {
+      return S[i].pit ? Material::kAsphalt : Material::kGrass;
+    };
+    const auto wider = [&](size_t i, const OffsetFn& a, const OffsetFn& b) {
+      return b(i) - a(i) > 0.05 || b(L.next(i)) - a(L.next(i)) > 0.05;
     };
     add_strip(m, L, k, edge, verge, z, z, grass);
-    add_strip(m, L, k, verge, runoff, z, z, runoff_mat, has_runoff);
+    add_strip(m, L, k, verge, trap, z, z, grass, [&](size_t i) { return wider(i, verge, trap); });
+    add_strip(m, L, k, trap, runoff, z, z, trap_mat,
+              [&](size_t i) { return wider(i, trap, runoff); });
     add_strip(m, L, k, runoff, barrier, z, z, grass);
-    add_strip(m, L, k, barrier, wall, z, z, grass);
-    add_strip(m, L, k, wall_back, outer, z, z, grass);
+    add_strip(m, L, k, barrier, wall, z, z, behind);
+    add_strip(m, L, k, wall, wall_back, z, z, behind,
+              [&](size_t i) { return S[i].pit || S[L.next(i)].pit; });  // no wall there
+    add_strip(m, L, k, wall_back, outer, z, z, behind);
   }
 }
 

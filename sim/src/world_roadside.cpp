@@ -21,16 +21,25 @@ bool fence_ok(const Layout& L, int k, size_t i, double d_m, double min_clearance
   return road_clearance_m(L, a) >= min_clearance_m && (b - a).dot(L.stations[i].t) > 0.0;
 }
 
+// Which segments a fence is built on: fence_ok at both ends, and `keep` (pit or not).
+std::vector<char> fence_segments(const Layout& L, int k, const OffsetFn& d, double min_clearance_m,
+                                 const std::function<bool(size_t)>& keep) {
+  const size_t n = L.stations.size();
+  std::vector<char> ok(n), seg(n);
+  for (size_t i = 0; i < n; ++i) ok[i] = fence_ok(L, k, i, d(i), min_clearance_m);
+  for (size_t i = 0; i < n; ++i) seg[i] = ok[i] && ok[L.next(i)] && keep(i);
+  return seg;
+}
+
 // A fence of given thickness and height whose road face follows `d` on side k: road face,
 // top, back face, and end caps where a run of segments starts or stops.
 void add_fence(TriangleMesh& m, const Layout& L, int k, const OffsetFn& d, double thick_m,
-               double h_m, Material mat, double min_clearance_m, ObjectLog& log, StaticClass cls) {
+               double h_m, Material mat, const std::vector<char>& seg, ObjectLog& log,
+               StaticClass cls) {
   const size_t n = L.stations.size();
-  std::vector<char> ok(n);
-  for (size_t i = 0; i < n; ++i) ok[i] = fence_ok(L, k, i, d(i), min_clearance_m);
   for (size_t i = 0; i < n; ++i) {
+    if (!seg[i]) continue;
     const size_t j = L.next(i);
-    if (!ok[i] || !ok[j]) continue;
     const double di = d(i), dj = d(j);
     const auto a0 = at(L, i, k, di, 0), b0 = at(L, j, k, dj, 0);
     const auto a1 = at(L, i, k, di, h_m), b1 = at(L, j, k, dj, h_m);
@@ -40,10 +49,29 @@ void add_fence(TriangleMesh& m, const Layout& L, int k, const OffsetFn& d, doubl
     m.add_quad(a0, b0, b1, a1, mat);  // road face
     m.add_quad(a1, b1, e1, c1, mat);  // top
     m.add_quad(c0, c1, e1, e0, mat);  // back
-    if (!ok[(i + n - 1) % n]) m.add_quad(a0, a1, c1, c0, mat);
-    if (!ok[L.next(j)]) m.add_quad(b0, e0, e1, b1, mat);
+    if (!seg[(i + n - 1) % n]) m.add_quad(a0, a1, c1, c0, mat);
+    if (!seg[j]) m.add_quad(b0, e0, e1, b1, mat);
     log.end(cls, std::atan2(b0.y() - a0.y(), b0.x() - a0.x()));
   }
+}
+
+OffsetFn barrier_offset(const Layout& L, int k) {
+  return [&L, k](size_t i) { return L.side[k][i].barrier_m; };
+}
+OffsetFn wall_offset(const Layout& L, int k) {
+  return [&L, k](size_t i) { return L.side[k][i].wall_m; };
+}
+
+// Barriers and pit wall stand where the barrier's rule allows; the pit side has the pit wall.
+std::vector<char> barrier_segments(const Layout& L, const WorldConfig& cfg, int k, bool pit) {
+  const auto& S = L.side[k];
+  return fence_segments(L, k, barrier_offset(L, k), cfg.barrier_min_clearance_m,
+                        [&S, pit](size_t i) { return S[i].pit == pit; });
+}
+std::vector<char> wall_segments(const Layout& L, const WorldConfig& cfg, int k) {
+  const auto& S = L.side[k];
+  return fence_segments(L, k, wall_offset(L, k), cfg.barrier_min_clearance_m + 2.0,
+                        [&S, &L](size_t i) { return !S[i].pit && !S[L.next(i)].pit; });
 }
 
 // Arc lengths where a corner of |curvature| >= threshold begins after a straight.
@@ -62,17 +90,29 @@ std::vector<double> braking_points(const Track& track, const WorldConfig& cfg) {
 
 }  // namespace
 
+bool barrier_segment_built(const Layout& L, const WorldConfig& cfg, int k, size_t i, bool wall) {
+  const double d = wall ? L.side[k][i].wall_m : L.side[k][i].barrier_m;
+  const double clearance = cfg.barrier_min_clearance_m + (wall ? 2.0 : 0.0);
+  return fence_ok(L, k, i, d, clearance) && fence_ok(L, k, L.next(i), d, clearance) &&
+         !(wall && (L.side[k][i].pit || L.side[k][L.next(i)].pit));
+}
+
 void add_barriers(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog& log) {
-  for (int k = 0; k < 2; ++k) {
-    const auto& S = L.side[k];
-    add_fence(
-        m, L, k, [&](size_t i) { return S[i].barrier_m; }, cfg.barrier_thickness_m,
-        cfg.barrier_height_m, Material::kMetal, cfg.barrier_min_clearance_m, log,
-        StaticClass::kBarrier);
-    add_fence(
-        m, L, k, [&](size_t i) { return S[i].wall_m; }, cfg.wall_thickness_m, cfg.wall_height_m,
-        Material::kConcrete, cfg.barrier_min_clearance_m + 2.0, log, StaticClass::kWall);
-  }
+  for (int k = 0; k < 2; ++k)
+    add_fence(m, L, k, barrier_offset(L, k), cfg.barrier_thickness_m, cfg.barrier_height_m,
+              Material::kMetal, barrier_segments(L, cfg, k, false), log, StaticClass::kBarrier);
+}
+
+void add_walls(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog& log) {
+  for (int k = 0; k < 2; ++k)
+    add_fence(m, L, k, wall_offset(L, k), cfg.wall_thickness_m, cfg.wall_height_m,
+              Material::kConcrete, wall_segments(L, cfg, k), log, StaticClass::kWall);
+}
+
+void add_pit_wall(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog& log) {
+  for (int k = 0; k < 2; ++k)
+    add_fence(m, L, k, barrier_offset(L, k), cfg.barrier_thickness_m, cfg.pit.wall_height_m,
+              Material::kConcrete, barrier_segments(L, cfg, k, true), log, StaticClass::kPitWall);
 }
 
 void add_signs(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog& log) {

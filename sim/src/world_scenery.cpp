@@ -1,77 +1,26 @@
-// Beyond the barriers: trees (seeded placement), grandstands and buildings, and the overpass
-// of the old banking across the Serraglio straight; and the assembly of the whole world.
+// Beyond the barriers: grandstands and buildings, and the overpass of the old banking across
+// the Serraglio straight; and the assembly of the whole world, family by family.
 #include <cmath>
 #include <lb/sim/track.hpp>
-#include <random>
 
 #include "world_internal.hpp"
 
 namespace lb {
 namespace world {
-namespace {
 
-// An s range [from, to) that may wrap past the lap end, as from + [0, span).
-bool in_range(double s, double from, double to, double len) {
-  const double span = wrap_s(to - from, len), off = wrap_s(s - from, len);
-  return off < span;
-}
-
-bool near_structure(const Layout& L, const WorldConfig& cfg, double s, int side, double margin) {
+bool near_building(const Layout& L, const WorldConfig& cfg, double s, int side, double margin) {
+  if (!cfg.buildings_enabled) return false;
   const double len = L.track->length_m();
-  if (cfg.overpass &&
-      in_range(s, cfg.overpass_s_from_m - margin, cfg.overpass_s_to_m + margin, len))
-    return true;
   for (const auto& b : cfg.buildings)
     if (b.side == side && in_range(s, b.s_from_m - margin, b.s_to_m + margin, len)) return true;
   return false;
 }
 
-// A tree: square trunk and an eight-sided double-pyramid crown.
-void add_tree(TriangleMesh& m, const Eigen::Vector2d& c, double trunk_r, double trunk_h,
-              double crown_r, double crown_h) {
-  add_oriented_box(m, c, 0.0, trunk_r, trunk_r, 0.0, trunk_h + 0.3 * crown_h, Material::kVegetation,
-                   Material::kVegetation);
-  const auto v = [&](double dx, double dy, double z) {
-    return Eigen::Vector3f(static_cast<float>(c.x() + dx), static_cast<float>(c.y() + dy),
-                           static_cast<float>(z));
-  };
-  const Eigen::Vector3f top = v(0, 0, trunk_h + crown_h), bottom = v(0, 0, trunk_h);
-  const double z_mid = trunk_h + 0.45 * crown_h;
-  for (int q = 0; q < 8; ++q) {
-    const double a0 = q * M_PI / 4, a1 = (q + 1) * M_PI / 4;
-    const auto p0 = v(crown_r * std::cos(a0), crown_r * std::sin(a0), z_mid);
-    const auto p1 = v(crown_r * std::cos(a1), crown_r * std::sin(a1), z_mid);
-    m.add_triangle(p0, p1, top, Material::kVegetation);
-    m.add_triangle(p1, p0, bottom, Material::kVegetation);
-  }
-}
-
-}  // namespace
-
-void add_trees(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog& log) {
-  std::mt19937_64 rng(cfg.seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const auto U = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
-  const Track& track = *L.track;
-  for (int k = 0; k < 2; ++k) {
-    for (double s = U(0.0, cfg.tree_spacing_m); s < track.length_m();
-         s += cfg.tree_spacing_m * U(0.5, 1.5)) {
-      // Every candidate draws the same five numbers, so one rejection shifts nothing else.
-      const double band = U(0.0, cfg.tree_band_m), crown_r = U(1.5, 3.0), trunk_r = U(0.15, 0.3);
-      const double trunk_h = U(2.0, 4.0), crown_h = U(3.0, 6.0);
-      const SideLayout& S = L.side[k][station_at(L, s)];
-      double d = S.barrier_m + cfg.barrier_thickness_m + crown_r + 1.0 + band;
-      if (std::abs(d - S.wall_m) < crown_r + 0.5)
-        d = S.wall_m + cfg.wall_thickness_m + crown_r + 0.5;
-      const Eigen::Vector2d c = track.point(s, side_sign(k) * d);
-      const double need = S.barrier_m - L.half_width_m + cfg.barrier_thickness_m + crown_r + 0.5;
-      if (road_clearance_m(L, c) < need || near_structure(L, cfg, s, side_sign(k), crown_r + 5.0))
-        continue;
-      log.begin();
-      add_tree(m, c, trunk_r, trunk_h, crown_r, crown_h);
-      log.end(StaticClass::kTree, track.at(s).heading_rad);
-    }
-  }
+bool near_structure(const Layout& L, const WorldConfig& cfg, double s, int side, double margin) {
+  if (cfg.overpass && in_range(s, cfg.overpass_s_from_m - margin, cfg.overpass_s_to_m + margin,
+                               L.track->length_m()))
+    return true;
+  return near_building(L, cfg, s, side, margin);
 }
 
 void add_buildings(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, ObjectLog& log) {
@@ -86,8 +35,13 @@ void add_buildings(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, Obj
       const double half_len = 0.5 * std::min(kChunk_m, span - off) + 0.05;
       const SideLayout& S = L.side[k][station_at(L, s)];
       const double d0 = S.barrier_m + cfg.barrier_thickness_m + b.setback_m;
-      if (road_clearance_m(L, track.point(s, side_sign(k) * d0)) < cfg.barrier_min_clearance_m)
-        continue;
+      // Every corner of the piece behind a barrier of whatever part of the track is nearest
+      // (the paddock behind the pits reaches toward the Parabolica).
+      bool clear = true;
+      for (double ds : {-half_len, half_len})
+        for (double d : {d0, d0 + b.depth_m})
+          clear = clear && behind_barrier_m(L, cfg, track.point(s + ds, side_sign(k) * d)) >= 1.0;
+      if (!clear) continue;
       log.begin();  // a piece with all its tiers
       for (int t = 0; t < tiers; ++t) {
         const double d_in = d0 + t * b.depth_m / tiers, d_out = d0 + b.depth_m;
@@ -139,13 +93,28 @@ void add_overpass(TriangleMesh& m, const Layout& L, const WorldConfig& cfg, Obje
 }  // namespace world
 
 std::vector<BuildingSpec> default_monza_buildings() {
-  // Monza runs clockwise: the main grandstand faces the pits across the main straight, and
-  // the Parabolica grandstand stands on the outside (left) of that right-hander.
+  // Monza runs clockwise. The main straight (s 0..920 and the last metres of the lap) has the
+  // pits and the paddock behind them on its right, grandstands along its left (the main
+  // grandstand opposite the pits, lower stands before and after it, those of the Rettifilo on
+  // the outside of the chicane's approach); the Parabolica grandstand stands on the outside
+  // (left) of that right-hander. Sizes are the project's own.
   return {
-      {40.0, 260.0, 1, 8.0, 20.0, 14.0, true},      // main grandstand
-      {5660.0, 180.0, -1, 12.0, 16.0, 9.0, false},  // pit building (wraps past s = 0)
-      {5250.0, 5450.0, 1, 10.0, 18.0, 12.0, true},  // Parabolica grandstand
+      {40.0, 260.0, 1, 8.0, 20.0, 14.0, true, false},       // main grandstand
+      {5700.0, 40.0, 1, 8.0, 12.0, 8.0, true, false},       // stands before it (wraps past 0)
+      {260.0, 560.0, 1, 8.0, 12.0, 8.0, true, false},       // stands after it
+      {780.0, 900.0, 1, 10.0, 14.0, 10.0, true, false},     // Rettifilo stands
+      {5660.0, 180.0, -1, 12.0, 16.0, 9.0, false, true},    // pit building (wraps past s = 0)
+      {5660.0, 180.0, -1, 34.0, 20.0, 12.0, false, false},  // paddock buildings behind it
+      {5250.0, 5450.0, 1, 10.0, 18.0, 12.0, true, false},   // Parabolica grandstand
   };
+}
+
+const char* to_string(WorldFamily f) {
+  static const char* const names[] = {
+      "road",  "ground", "barriers", "walls",     "pit_wall",      "catch_fences",    "poles",
+      "signs", "trees",  "bushes",   "buildings", "marshal_posts", "parked_vehicles", "overpass"};
+  const auto i = static_cast<std::size_t>(f);
+  return i < sizeof names / sizeof names[0] ? names[i] : "unknown";
 }
 
 World build_world(const Track& track, const WorldConfig& cfg) {
@@ -153,14 +122,34 @@ World build_world(const Track& track, const WorldConfig& cfg) {
   World w;
   TriangleMesh& m = w.mesh;
   world::ObjectLog log(m);
-  world::add_road(m, L, cfg);
-  world::add_ground(m, L, cfg);
-  world::add_barriers(m, L, cfg, log);
-  world::add_signs(m, L, cfg, log);
-  world::add_poles(m, L, cfg, log);
-  world::add_trees(m, L, cfg, log);
-  world::add_buildings(m, L, cfg, log);
-  if (cfg.overpass) world::add_overpass(m, L, cfg, log);
+  struct Step {
+    WorldFamily family;
+    world::Generator add;
+    bool on;
+  };
+  const Step steps[] = {
+      {WorldFamily::kRoad, world::add_road, true},
+      {WorldFamily::kGround, world::add_ground, true},
+      {WorldFamily::kBarriers, world::add_barriers, true},
+      {WorldFamily::kWalls, world::add_walls, true},
+      {WorldFamily::kPitWall, world::add_pit_wall, true},  // where the layout has a pit
+      {WorldFamily::kCatchFences, world::add_catch_fences, cfg.catch_fences.enabled},
+      {WorldFamily::kSigns, world::add_signs, cfg.signs},
+      {WorldFamily::kPoles, world::add_poles, cfg.poles},
+      {WorldFamily::kTrees, world::add_trees, cfg.vegetation.trees},
+      {WorldFamily::kBushes, world::add_bushes, cfg.vegetation.bushes},
+      {WorldFamily::kBuildings, world::add_buildings, cfg.buildings_enabled},
+      {WorldFamily::kMarshalPosts, world::add_marshal_posts, cfg.marshals.enabled},
+      {WorldFamily::kParkedVehicles, world::add_parked_vehicles, cfg.marshals.enabled},
+      {WorldFamily::kOverpass, world::add_overpass, cfg.overpass},
+  };
+  for (const Step& st : steps) {
+    if (!st.on) continue;
+    const auto first = static_cast<std::uint32_t>(m.triangles.size());
+    st.add(m, L, cfg, log);
+    const auto end = static_cast<std::uint32_t>(m.triangles.size());
+    if (end > first) w.families.push_back({st.family, first, end});
+  }
   w.objects = std::move(log.objects);
   return w;
 }

@@ -34,6 +34,17 @@ sensors:
       ring_gain: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1.1]
       gain_sigma: 0.02
 weather: {visibility_m: 500, rain_rate_mmph: 2, wet_road: true}
+world:
+  seed: 3
+  vegetation: {trees: true, tree_spacing_m: 9, tree_rows: 3, row_gap_m: 7, first_row_m: 4,
+               bushes: true, bush_spacing_m: 12}
+  catch_fences: {enabled: true, height_m: 3, post_spacing_m: 4, pass_probability: 0.5}
+  buildings: {enabled: true, pit: true, pit_wall_height_m: 1.2}
+  marshal_posts: {enabled: true, spacing_m: 290, parked_vehicles: 6}
+  poles: {enabled: true, spacing_m: 60}
+  signs: {enabled: true}
+  runoff: {gravel: true, grass_band_m: 2}
+  overpass: true
 detectors:
   - {name: geometric, params: {}}
   - geometric_lshape

@@ -7,6 +7,7 @@
 #include <lb/sensors/gnss.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sim/traffic.hpp>
+#include <lb/sim/world.hpp>
 #include <map>
 #include <string>
 #include <vector>
@@ -53,6 +54,7 @@ struct ScenarioConfig {
   bool gnss_enabled = true;           // an RTK-GNSS receiver on every vehicle
   std::vector<GnssConfig> gnss;       // one per vehicle, in the order of `vehicles`
   std::vector<DetectorSpec> detectors;
+  WorldConfig world;  // the `world` block; world.seed = seed unless the block sets its own
   OutputConfig outputs;
   eval::MetricsConfig evaluation;     // the `evaluation` block: warm-up (and defaults)
   RoiConfig roi;                      // evaluation.roi

@@ -55,7 +55,16 @@ struct EmbreeSceneOptions {
   // triangles (the diagonal of every road quad, straight below the sensor) cannot slip through.
   bool robust = true;
   RTCBuildQuality world_quality = RTC_BUILD_QUALITY_HIGH;  // the static world, built once
+  // The world's Material::kFence triangles (catch fences) are a geometry of their own whose
+  // intersection filter lets a ray through with this probability [0..1], drawn from a hash of
+  // the ray (origin, direction), the triangle and `fence_seed`: the same ray always gets the
+  // same answer, in packets or one by one; otherwise the ray returns from the mesh.
+  double fence_pass_probability = kDefaultFencePassProbability;
+  std::uint64_t fence_seed = 0;
 };
+
+// The filter's draw for one ray and fence triangle, uniform in [0, 1).
+double fence_draw(std::uint64_t seed, const float org[3], const float dir[3], unsigned prim_id);
 
 class EmbreeScene {
  public:
@@ -114,15 +123,23 @@ class EmbreeScene {
     Pose T_world_vehicle_t0 = Pose::Identity();
     Pose T_world_vehicle_t1 = Pose::Identity();
   };
+  void attach_world(const TriangleMesh& world);  // world_: opaque and fence geometries
+  static void filter_fence(const RTCFilterFunctionNArguments* args);
   const Actor* find_by_instance(unsigned inst_id) const;
   Actor* find(std::uint32_t actor_id);
 
   std::shared_ptr<EmbreeDevice> device_;
   EmbreeSceneOptions options_;
   RTCScene top_ = nullptr;
-  RTCScene world_ = nullptr;                          // the static world, committed once
-  unsigned world_inst_id_ = RTC_INVALID_GEOMETRY_ID;  // its instance in top_ (kCombined)
-  unsigned world_geom_id_ = RTC_INVALID_GEOMETRY_ID;  // its mesh in world_
+  RTCScene world_ = nullptr;                              // the static world, committed once
+  unsigned world_inst_id_ = RTC_INVALID_GEOMETRY_ID;      // its instance in top_ (kCombined)
+  unsigned world_geom_id_ = RTC_INVALID_GEOMETRY_ID;      // its opaque triangles in world_
+  unsigned fence_geom_id_ = RTC_INVALID_GEOMETRY_ID;      // its kFence triangles (none: invalid)
+  std::vector<std::uint32_t> world_prims_, fence_prims_;  // primID -> mesh triangle (if split)
+  struct FenceFilter {
+    double pass_probability = 0.0;
+    std::uint64_t seed = 0;
+  } fence_filter_;
   std::vector<Material> world_materials_;
   std::vector<std::uint32_t> world_objects_;  // empty: no object labels
   std::vector<Actor> actors_;

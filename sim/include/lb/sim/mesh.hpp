@@ -25,8 +25,17 @@ enum class Material : std::uint8_t {
   kVehicleGlass,
   kTyre,
   kPlate,  // retroreflective licence plate
+  kFence,  // catch fences: wire mesh that passes part of the beam (EmbreeSceneOptions)
   kCount
 };
+
+// The chance that a ray passes a catch fence's wire mesh instead of returning from it. A 50 mm
+// mesh of 4 mm wire blocks 1 - (46/50)^2 = 15% of its area, but a VLP-16 beam (12.7 mm exit,
+// 3 mrad) is 25-40 mm wide at 5-10 m and always covers wire: the wire's echo (15% of the beam
+// on rho 0.5) and the echo of what lies behind are then of the same order, so which one is
+// the strongest is about even. A what-if parameter (world.catch_fences.pass_probability), not
+// a measurement.
+inline constexpr double kDefaultFencePassProbability = 0.5;
 
 struct MaterialInfo {
   const char* name;

@@ -21,13 +21,54 @@ struct BuildingSpec {
   double depth_m = 15.0;    // extent away from the track [m]
   double height_m = 10.0;   // [m]
   bool grandstand = false;  // stepped tiers rising away from the track, else a block
+  bool pit = false;         // the pit building: pit wall and pit lane beside it (PitConfig)
 };
 
-// Monza's: main grandstand and pit building on the main straight, Parabolica grandstand.
+// Monza's: grandstands along the main straight's left, pit building on its right,
+// Parabolica grandstand.
 std::vector<BuildingSpec> default_monza_buildings();
 
+// The park's vegetation (docs/world.md, "The park"): tree lines beyond the walls and bushes
+// between barrier and wall, wherever no building, pit lane or overpass stands.
+struct VegetationConfig {
+  bool trees = true;             // tree lines: trunks and irregular canopies
+  double tree_spacing_m = 9.0;   // mean gap between trunks along a row [m] (x 0.5..1.5)
+  int tree_rows = 3;             // rows behind the wall, 0..8
+  double row_gap_m = 7.0;        // between rows [m]
+  double first_row_m = 4.0;      // first row's trunks beyond the wall's back face [m]
+  bool bushes = true;            // low shrubs between barrier and wall and at the wood's edge
+  double bush_spacing_m = 12.0;  // mean gap between bushes along each side [m] (x 0.5..1.5)
+};
+
+// Debris (catch) fences: wire mesh on posts on top of the barriers where a car leaving the
+// track would reach people: the outside of corners (where there is run-off) and in front of
+// grandstands and the pits. A ray passes the mesh with `pass_probability` (drawn per ray and
+// triangle, deterministic per seed), else returns from it (EmbreeSceneOptions).
+struct CatchFenceConfig {
+  bool enabled = true;
+  double height_m = 3.0;                                   // mesh above the barrier top [m]
+  double post_spacing_m = 4.0;                             // metal posts [m]
+  double pass_probability = kDefaultFencePassProbability;  // [0..1]
+};
+
+// The pit lane and pit wall beside the pit building (the `pit` entry of `buildings`, the
+// first building on the right): the barrier becomes a concrete wall, the outer wall gives way
+// to the pit lane's asphalt.
+struct PitConfig {
+  bool enabled = true;
+  double wall_height_m = 1.2;  // pit wall [m]
+};
+
+// Marshal posts (a hut with its number board) behind the barrier, alternating sides; parked
+// service vehicles (static objects) beside some of them.
+struct MarshalConfig {
+  bool enabled = true;
+  double spacing_m = 290.0;  // along the lap (Monza has about 20 posts) [m]
+  int parked_vehicles = 6;   // service vehicles spread over the posts, 0..50
+};
+
 struct WorldConfig {
-  std::uint64_t seed = 7;  // tree placement and sizes
+  std::uint64_t seed = 7;  // every random draw of the world (trees, bushes)
 
   // Sampling along s.
   double ds_straight_m = 5.0;              // segment length on straights [m]
@@ -52,7 +93,9 @@ struct WorldConfig {
   double corner_curvature_1pm = 1.0 / 400;         // full run-off from this |curvature| [1/m]
   double corner_taper_m = 60.0;                    // run-off and barriers widen over this [m]
   double asphalt_runoff_curvature_1pm = 1.0 / 40;  // tighter corners: asphalt run-off [1/m]
-  double outer_ground_m = 40.0;                    // grass beyond the wall [m]
+  bool gravel_runoff = true;         // gravel traps at corners; false: grass run-off [m]
+  double runoff_grass_band_m = 2.0;  // grass between the verge and a gravel trap [m]
+  double outer_ground_m = 40.0;      // grass beyond the wall [m]
 
   // Barriers (metal guardrail on a solid base) and concrete walls further out.
   double barrier_height_m = 1.0;         // [m]
@@ -63,13 +106,18 @@ struct WorldConfig {
   double wall_thickness_m = 0.4;         // [m]
 
   // Roadside objects beyond the barriers.
-  double pole_spacing_m = 60.0;           // light/fence poles along each side [m]
+  bool poles = true;                      // light poles
+  double pole_spacing_m = 60.0;           // light poles along each side [m]
   double pole_height_m = 6.0;             // [m]
-  double tree_spacing_m = 14.0;           // mean gap between trees along each side [m]
-  double tree_band_m = 25.0;              // trees stand this far beyond the barrier [m]
+  bool signs = true;                      // braking boards
   double sign_curvature_1pm = 1.0 / 150;  // corners with braking boards [1/m]
   double sign_min_straight_m = 250.0;     // boards only after a straight this long [m]
   std::vector<double> sign_distances_m = {150.0, 100.0, 50.0};  // before the corner [m]
+
+  VegetationConfig vegetation;
+  CatchFenceConfig catch_fences;
+  PitConfig pit;
+  MarshalConfig marshals;
 
   // The old banking's overpass across the Serraglio straight (a deck over the road).
   bool overpass = true;
@@ -78,6 +126,7 @@ struct WorldConfig {
   double overpass_clearance_m = 6.0;  // deck underside above the road [m]
   double overpass_thickness_m = 1.0;  // [m]
 
+  bool buildings_enabled = true;  // grandstands and buildings (and so the pit lane)
   std::vector<BuildingSpec> buildings = default_monza_buildings();
 };
 
@@ -90,8 +139,13 @@ enum class StaticClass : std::uint8_t {
   kTree,
   kBuilding,         // a 10 m piece of a grandstand or building
   kOverpassSupport,  // the old banking's deck supports (the deck itself is overhead)
+  kBush,
+  kCatchFence,     // one fence panel between two stations, with its posts
+  kMarshalPost,    // a hut with its number board
+  kParkedVehicle,  // a service vehicle parked off the track
+  kPitWall,        // one pit wall segment
 };
-const char* to_string(StaticClass c);  // "barrier", "wall", ..., "overpass_support"
+const char* to_string(StaticClass c);  // "barrier", "wall", ..., "pit_wall"
 
 struct StaticObject {
   std::uint32_t id = 0;  // 1.. in build order: LidarPoint::object_id of its returns
@@ -100,9 +154,34 @@ struct StaticObject {
   std::uint32_t first_triangle = 0, end_triangle = 0;  // its triangles in the mesh, [first, end)
 };
 
+// What a run of triangles is, for export groups (`o`/`g` per family in OBJ).
+enum class WorldFamily : std::uint8_t {
+  kRoad,    // asphalt, paint, kerbs
+  kGround,  // grass, run-off, pit lane
+  kBarriers,
+  kWalls,
+  kPitWall,
+  kCatchFences,
+  kPoles,
+  kSigns,
+  kTrees,
+  kBushes,
+  kBuildings,
+  kMarshalPosts,
+  kParkedVehicles,
+  kOverpass,
+};
+const char* to_string(WorldFamily f);  // "road", "ground", ..., "overpass"
+
+struct FamilyRange {
+  WorldFamily family = WorldFamily::kRoad;
+  std::uint32_t first_triangle = 0, end_triangle = 0;  // [first, end)
+};
+
 struct World {
   TriangleMesh mesh;
   std::vector<StaticObject> objects;  // ascending id and triangle range
+  std::vector<FamilyRange> families;  // in mesh order, covering every triangle once
   // Per triangle of `mesh`: the id of the object it belongs to, 0 for none (road, ground, deck).
   std::vector<std::uint32_t> triangle_objects() const;
 };

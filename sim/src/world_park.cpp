@@ -14,7 +14,7 @@ namespace lb::world {
 namespace {
 
 constexpr int kSegments = 7;  // canopy vertices per ring (odd: no mirror symmetry)
-constexpr int kRings = 3;     // rings between the canopy's top and bottom
+constexpr int kRings = 2;     // rings between the canopy top and bottom
 
 // The draws of one candidate: placement jitter, sizes and the canopy's shape.
 struct Blob {

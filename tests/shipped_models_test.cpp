@@ -58,17 +58,18 @@ TEST_P(ShippedModels, HeldOutRecallIsTheModelCards) {
   fs::remove_all(dir);
 }
 
-// The figures and thresholds of docs/models.md.
+// The figures and thresholds of docs/models.md (held-out set in the park world of issue 25).
 INSTANTIATE_TEST_SUITE_P(
     Cards, ShippedModels,
     ::testing::Values(CardFigures{"fcnn_compact.onnx",
                                   "--param box=amodal --param objectness_thresh=0.5 "
                                   "--param confidence_thresh=0.5 --param min_points=3",
-                                  145, false},
+                                  144, false},
+                      // 148 and the target in the world before issue 25 (docs/models.md).
                       CardFigures{"fcnn_full.onnx",
                                   "--param box=amodal --param objectness_thresh=0.65 "
                                   "--param confidence_thresh=0.5 --param min_points=3",
-                                  148, true}),
+                                  145, false}),
     [](const ::testing::TestParamInfo<CardFigures>& i) {
       return i.param.model.substr(0, i.param.model.find('.'));
     });

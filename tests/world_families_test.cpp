@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/pose.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sensors/lidar_raycast.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
@@ -212,6 +213,26 @@ TEST(WorldFamilies, FramesOnTwoStraightsDiffer) {
     EXPECT_GT(n[std::size_t(Material::kVegetation)], 0u);
     EXPECT_GT(n[std::size_t(Material::kAsphalt)], 0u);
   }
+}
+
+// A scenario's world block: what it sets, and the defaults (the scenario's seed) without one.
+TEST(WorldBlock, SetsTheFamiliesAndDefaultsToTheFullWorld) {
+  const std::string src = LB_SOURCE_DIR;
+  const lb::ScenarioConfig every =
+      lb::load_scenario_file(src + "/tests/data/scenario_every_block.yaml");
+  EXPECT_EQ(every.world.seed, 3u);
+  EXPECT_EQ(every.world.vegetation.tree_rows, 3);
+  EXPECT_EQ(every.world.catch_fences.pass_probability, 0.5);
+  EXPECT_EQ(every.world.marshals.parked_vehicles, 6);
+  const lb::ScenarioConfig paper =
+      lb::load_scenario_file(src + "/scenarios/monza_serraglio_parabolica.yaml");
+  EXPECT_EQ(paper.world.seed, paper.seed);  // no block: the scenario's seed, every family on
+  const lb::WorldConfig d;
+  EXPECT_TRUE(paper.world.vegetation.trees && paper.world.vegetation.bushes &&
+              paper.world.catch_fences.enabled && paper.world.pit.enabled &&
+              paper.world.marshals.enabled && paper.world.buildings_enabled);
+  EXPECT_EQ(paper.world.vegetation.tree_spacing_m, d.vegetation.tree_spacing_m);
+  EXPECT_EQ(paper.world.catch_fences.pass_probability, lb::kDefaultFencePassProbability);
 }
 
 TEST(MeshIo, ObjWritesOneObjectAndGroupPerFamily) {

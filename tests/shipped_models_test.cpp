@@ -66,7 +66,8 @@ TEST_P(ShippedModels, HeldOutRecallIsTheModelCards) {
   fs::remove_all(dir);
 }
 
-// The figures and thresholds of docs/models.md.
+// The figures and thresholds of docs/models.md (held-out set in the park world of issue 25;
+// before it, the full model's 148 of 162 met the target).
 const std::string kCompact =
     "--param box=amodal --param objectness_thresh=0.5 --param confidence_thresh=0.5 "
     "--param min_points=3";
@@ -75,15 +76,15 @@ const std::string kFull =
     "--param min_points=3";
 INSTANTIATE_TEST_SUITE_P(
     Cards, ShippedModels,
-    ::testing::Values(CardFigures{"fcnn_compact.onnx", kCompact, 145, false, "fcnn_compact"},
-                      CardFigures{"fcnn_full.onnx", kFull, 148, true, "fcnn_full"},
-                      CardFigures{"fcnn_compact.onnx", kCompact + " --param backend=opencv", 145,
+    ::testing::Values(CardFigures{"fcnn_compact.onnx", kCompact, 144, false, "fcnn_compact"},
+                      CardFigures{"fcnn_full.onnx", kFull, 145, false, "fcnn_full"},
+                      CardFigures{"fcnn_compact.onnx", kCompact + " --param backend=opencv", 144,
                                   false, "fcnn_compact_opencv"},
-                      CardFigures{"fcnn_full.onnx", kFull + " --param backend=opencv", 148, true,
+                      CardFigures{"fcnn_full.onnx", kFull + " --param backend=opencv", 145, false,
                                   "fcnn_full_opencv"},
                       CardFigures{"fcnn_compact.onnx", kCompact + " --param precision=bf16", 144,
                                   false, "fcnn_compact_bf16"},
-                      CardFigures{"fcnn_full.onnx", kFull + " --param precision=bf16", 148, true,
+                      CardFigures{"fcnn_full.onnx", kFull + " --param precision=bf16", 145, false,
                                   "fcnn_full_bf16"}),
     [](const ::testing::TestParamInfo<CardFigures>& i) { return i.param.name; });
 

@@ -345,6 +345,90 @@ TEST(DatasetScenes, HeldOutSectionsAndNoOverlaps) {
   }
 }
 
+// scene.headings: with no jitter every actor's heading is the track direction turned by exactly
+// one class's angle (0, 180, +-angled_deg, +-90 deg), every class occurs, and a mix with only
+// `along` draws nothing more than the default (the same scenes as before the option).
+double heading_off_track(const lb::SceneActor& a, const lb::Track& track) {
+  const Eigen::Matrix3d R = a.state.T_world_vehicle.linear();
+  const double d = std::atan2(R(1, 0), R(0, 0)) - track.at(a.state.s_m).heading_rad;
+  return std::remainder(d, 2 * M_PI);  // (-pi, pi]
+}
+
+TEST(DatasetScenes, HeadingClassesTurnActorsByExactAngles) {
+  lb::DatasetConfig c = lb::load_dataset_config(std::string(LB_SOURCE_DIR) + "/datasets/tiny.yaml");
+  const lb::Track track = lb::load_track(c.track);
+  c.yaw_jitter_deg = 0.0;
+  c.splits[0].scenes = 40;
+  c.headings = {1.0, 1.0, 1.0, 1.0, 30.0};
+  const double deg = M_PI / 180.0;
+  const double classes[6] = {0.0, M_PI, 30 * deg, -30 * deg, 90 * deg, -90 * deg};
+  int seen[6] = {};
+  std::size_t actors = 0;
+  for (const lb::DatasetScene& s : lb::draw_dataset_scenes(c, track))
+    for (const lb::SceneActor& a : s.actors) {
+      const double d = heading_off_track(a, track);
+      int k = 0;
+      while (k < 6 && std::abs(std::remainder(d - classes[k], 2 * M_PI)) > 1e-6) ++k;
+      ASSERT_LT(k, 6) << "heading " << d / deg << " deg off the track";
+      ++seen[k];
+      ++actors;
+    }
+  ASSERT_GT(actors, 60u);
+  for (int k = 0; k < 6; ++k) EXPECT_GT(seen[k], 0) << "class " << classes[k] / deg << " deg";
+
+  c.headings = {0.0, 1.0, 0.0, 0.0, 45.0};  // oncoming only
+  for (const lb::DatasetScene& s : lb::draw_dataset_scenes(c, track))
+    for (const lb::SceneActor& a : s.actors)
+      EXPECT_NEAR(std::abs(heading_off_track(a, track)), M_PI, 1e-6);
+
+  lb::DatasetConfig along = c, plain = c;
+  along.headings = {3.0, 0.0, 0.0, 0.0, 45.0};
+  plain.headings = lb::DatasetHeadingMix{};
+  const auto a = lb::draw_dataset_scenes(along, track), b = lb::draw_dataset_scenes(plain, track);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].actors.size(), b[i].actors.size());
+    for (std::size_t j = 0; j < a[i].actors.size(); ++j) {
+      EXPECT_TRUE(
+          a[i].actors[j].state.T_world_vehicle.isApprox(b[i].actors[j].state.T_world_vehicle, 0.0));
+      EXPECT_NEAR(heading_off_track(a[i].actors[j], track), 0.0, 1e-9);
+    }
+  }
+  std::mt19937_64 r1(7), r2(7);
+  EXPECT_EQ(lb::draw_heading_offset_rad(r1, along.headings), 0.0);
+  EXPECT_EQ(r1(), r2());  // no draw was made
+}
+
+TEST(DatasetConfig, HeadingMixIsValidated) {
+  const auto field_of = [](const std::string& name, const std::string& block) {
+    try {
+      lb::load_dataset_config(write_yaml(name, std::string(kSplits) + block));
+    } catch (const lb::ConfigError& e) {
+      return e.field() + "@" + std::to_string(e.line());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(field_of("neg.yaml", "scene:\n  headings: {oncoming: -1}\n"),
+            "scene.headings.oncoming@5");
+  EXPECT_EQ(field_of("zero.yaml", "scene:\n  headings: {along: 0}\n"), "scene.headings.along@5");
+  EXPECT_EQ(field_of("angle.yaml", "scene:\n  headings: {angled: 1, angled_deg: 90}\n"),
+            "scene.headings.angled_deg@5");
+  EXPECT_EQ(field_of("typo.yaml", "scene:\n  headings: {parked: 1}\n"), "scene.headings.parked@5");
+  const lb::DatasetConfig ok = lb::load_dataset_config(write_yaml(
+      "mix.yaml", std::string(kSplits) + "scene:\n  headings: {crossing: 2, angled_deg: 60}\n"));
+  EXPECT_EQ(ok.headings.along, 1.0);
+  EXPECT_EQ(ok.headings.crossing, 2.0);
+  EXPECT_EQ(ok.headings.oncoming, 0.0);
+  EXPECT_EQ(ok.headings.angled_deg, 60.0);
+  const lb::DatasetConfig apollo =
+      lb::load_dataset_config(std::string(LB_SOURCE_DIR) + "/datasets/fcnn_apollo_train.yaml");
+  EXPECT_EQ(apollo.lidar.spec.name, "hdl64e");
+  EXPECT_EQ(apollo.lidar.spec.lasers.size(), 64u);
+  EXPECT_EQ(apollo.grid.cells, 672);
+  EXPECT_EQ(apollo.grid.range_m, 70.0);
+  EXPECT_EQ(apollo.grid.channels, 6);
+}
+
 TEST(DatasetExport, ByteIdenticalBySeed) {
   lb::DatasetConfig c = lb::load_dataset_config(std::string(LB_SOURCE_DIR) + "/datasets/tiny.yaml");
   const fs::path a = temp_dir("a"), b = temp_dir("b");

@@ -132,6 +132,30 @@ TEST(FcnnTraining, ObjectCropsHoldTheirCellAndCoverAllStarts) {
       << script;
 }
 
+// --mmap: crops read through memory maps of the .npy files are the stacked arrays' crops.
+TEST(FcnnTraining, MemoryMappedFramesGiveTheSameCrops) {
+  if (!have_torch()) GTEST_SKIP() << python() << " with torch and numpy is not installed";
+  const std::string script =
+      "import numpy as np, os, tempfile, train_fcnn as t\n"
+      "d = tempfile.mkdtemp()\n"
+      "for sub in ('ImageSets', 'features', 'targets'): os.makedirs(os.path.join(d, sub))\n"
+      "r = np.random.default_rng(3)\n"
+      "f = r.random((3, 6, 64, 64), dtype=np.float32); g = r.random((3, 8, 64, 64), "
+      "dtype=np.float32)\n"
+      "names = ['%06d' % i for i in range(3)]\n"
+      "open(os.path.join(d, 'ImageSets', 'train.txt'), 'w').write('\\n'.join(names) + '\\n')\n"
+      "for i, n in enumerate(names):\n"
+      "    np.save(os.path.join(d, 'features', n + '.npy'), f[i])\n"
+      "    np.save(os.path.join(d, 'targets', n + '.npy'), g[i])\n"
+      "fm, gm = t.load_split(d, 'train', mmap=True)\n"
+      "assert isinstance(fm[0], np.memmap) and len(gm) == 3\n"
+      "a = t.random_crop(np.random.default_rng(9), fm, gm, 5, 32, True)\n"
+      "b = t.random_crop(np.random.default_rng(9), f, g, 5, 32, True)\n"
+      "assert all(np.array_equal(x.numpy(), y.numpy()) for x, y in zip(a, b))\n";
+  EXPECT_EQ(run_python(::testing::UnitTest::GetInstance()->current_test_info()->name(), script), 0)
+      << script;
+}
+
 // --widen-from: the full-width network built from a compact one computes the same function
 // (Net2WiderNet), while the two copies of a widened channel have different weights.
 TEST(FcnnTraining, WidenedFullNetworkComputesTheCompactOne) {

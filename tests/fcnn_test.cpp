@@ -307,6 +307,31 @@ TEST(FcnnDetector, RegistryRequiresAModel) {
   EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.3);
 }
 
+// fcnn_apollo: the fcnn detector with the fcnn_apollo model card's configuration (docs/models.md)
+// as its defaults; given params win, and it reports its own name.
+TEST(FcnnDetector, ApolloEntryHasTheModelCardsDefaults) {
+  ASSERT_TRUE(lb::detector_registry().has("fcnn_apollo"));
+  const lb::DetectorParams p = lb::fcnn_apollo_params({{"model", "a.onnx"}, {"grid", "512"}});
+  EXPECT_EQ(p.at("model"), "a.onnx");
+  EXPECT_EQ(p.at("grid"), "512");
+  const lb::FcnnConfig c = lb::parse_fcnn_params(lb::fcnn_apollo_params({{"model", "a.onnx"}}));
+  EXPECT_EQ(c.grid.cells, 672);
+  EXPECT_DOUBLE_EQ(c.grid.range_m, 70.0);
+  EXPECT_EQ(c.grid.channels, 6);
+  EXPECT_EQ(c.variant, lb::FcnnVariant::kCompact);
+  EXPECT_EQ(c.box, lb::FcnnBoxMode::kAmodal);
+  EXPECT_DOUBLE_EQ(c.cluster.objectness_thresh, 0.5);
+  EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.5);
+  EXPECT_EQ(c.cluster.min_points, 3);
+  const fs::path shipped = fs::path(LB_SOURCE_DIR) / "models/fcnn_apollo.onnx";
+  if (fs::exists(shipped)) {
+    const auto det = lb::detector_registry().create("fcnn_apollo", {{"model", shipped.string()}});
+    EXPECT_EQ(det->name(), "fcnn_apollo");
+    EXPECT_EQ(lb::detector_registry().create("fcnn", {{"model", shipped.string()}})->name(),
+              "fcnn");
+  }
+}
+
 TEST(FcnnDetector, RunsFromAModelFileWithStageTimings) {
   const fs::path dir = temp_dir("detector");
   const lb::FcnnArchitecture arch = lb::fcnn_architecture(lb::FcnnVariant::kCompact, 6);

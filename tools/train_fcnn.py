@@ -109,12 +109,15 @@ def widen_to_full(compact, rng):
     return full
 
 
-def load_split(data, split):
+def load_split(data, split, mmap=False):
+    """The split's frames as lists of (C, H, W) arrays; with mmap, read-only memory maps (the
+    frames stay on disk: a 672-cell frame's features and targets are 25 MB)."""
     with open(os.path.join(data, "ImageSets", split + ".txt")) as f:
         names = [l.strip() for l in f if l.strip()]
-    feats = [np.load(os.path.join(data, "features", n + ".npy")) for n in names]
-    targs = [np.load(os.path.join(data, "targets", n + ".npy")) for n in names]
-    return np.stack(feats) if feats else None, np.stack(targs) if targs else None
+    mode = "r" if mmap else None
+    feats = [np.load(os.path.join(data, "features", n + ".npy"), mmap_mode=mode) for n in names]
+    targs = [np.load(os.path.join(data, "targets", n + ".npy"), mmap_mode=mode) for n in names]
+    return feats, targs
 
 
 def balanced_bce(logit, target, mask):
@@ -164,7 +167,7 @@ def random_crop(rng, feats, targs, batch, crop, flip=False, object_cells=None, o
     """Uniform crops, or with probability object_frac one that holds a uniformly drawn object
     cell of the frame: a uniform crop holds a cell near the grid's border (the far range) far
     less often than one near the sensor, so distant objects would be seen too rarely."""
-    n, _, h, w = feats.shape
+    n, (_, h, w) = len(feats), feats[0].shape
     idx = rng.integers(0, n, size=batch)
     xs, ys = [], []
     for i in idx:
@@ -176,8 +179,8 @@ def random_crop(rng, feats, targs, batch, crop, flip=False, object_cells=None, o
         else:
             r = rng.integers(0, h - crop + 1)
             c = rng.integers(0, w - crop + 1)
-        x = feats[i, :, r:r + crop, c:c + crop]
-        y = targs[i, :, r:r + crop, c:c + crop]
+        x = np.asarray(feats[i][:, r:r + crop, c:c + crop], np.float32)
+        y = np.asarray(targs[i][:, r:r + crop, c:c + crop], np.float32)
         if flip:
             for axis in (1, 2):
                 if rng.integers(0, 2):
@@ -217,6 +220,8 @@ def main():
                    help="compact checkpoint: start --variant full from its widened copy")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--mmap", action="store_true",
+                   help="read the frames' crops from disk (memory maps) instead of loading them")
     p.add_argument("--checkpoint", help="resumed from when present, saved every --save-every")
     p.add_argument("--save-every", type=int, default=100)
     p.add_argument("--onnx", help="export the trained network here (opset 11)")
@@ -230,22 +235,23 @@ def main():
     torch.manual_seed(a.seed)
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(a.seed)
-    parts = [load_split(d, "train") for d in a.data]
-    parts = [(f, t) for f, t in parts if f is not None]
-    if not parts:
+    feats, targs = [], []
+    for d in a.data:
+        f, t = load_split(d, "train", a.mmap)
+        feats += f
+        targs += t
+    if not feats:
         sys.exit("no training frames in " + " ".join(a.data))
-    feats = np.concatenate([f for f, _ in parts]) if len(parts) > 1 else parts[0][0]
-    targs = np.concatenate([t for _, t in parts]) if len(parts) > 1 else parts[0][1]
-    del parts  # the per-folder arrays: training would otherwise hold every frame twice
-    crop = min(a.crop, feats.shape[2] // 32 * 32)
+    channels = feats[0].shape[0]
+    crop = min(a.crop, feats[0].shape[1] // 32 * 32)
     object_cells = None
     if a.object_crops > 0:  # flat indices of each frame's object cells (objectness target)
         object_cells = [np.flatnonzero(t[0] > 0.5) for t in targs]
-    model = Fcnn(a.variant, feats.shape[1])
+    model = Fcnn(a.variant, channels)
     if a.widen_from and not (a.checkpoint and os.path.exists(a.checkpoint)):
         if a.variant != "full":
             sys.exit("--widen-from needs --variant full")
-        compact = Fcnn("compact", feats.shape[1])
+        compact = Fcnn("compact", channels)
         compact.load_state_dict(torch.load(a.widen_from)["model"])
         model = widen_to_full(compact, rng)
         print("widened", a.widen_from)
@@ -285,7 +291,7 @@ def main():
             os.replace(tmp, a.checkpoint)
     model.eval()
     if a.onnx:
-        export_onnx(model, feats.shape[1], a.onnx)
+        export_onnx(model, channels, a.onnx)
     if a.eval_input:
         x = torch.from_numpy(np.load(a.eval_input)[None].astype(np.float32))
         with torch.no_grad():

@@ -9,6 +9,7 @@ void register_builtin_detectors(DetectorRegistry& registry) {
   registry.add("geometric", make_geometric_detector);
   registry.add("geometric_lshape", make_geometric_lshape_detector);
   registry.add("fcnn", make_fcnn_detector);
+  registry.add("fcnn_apollo", make_fcnn_apollo_detector);
 }
 
 }  // namespace lb

@@ -22,11 +22,27 @@ DatasetSplit read_split(const Fields& f, const Track& track) {
   return s;
 }
 
+void read_headings(const Fields& f, DatasetHeadingMix& m) {
+  f.opt("along", m.along).opt("oncoming", m.oncoming).opt("angled", m.angled);
+  f.opt("crossing", m.crossing).opt("angled_deg", m.angled_deg);
+  f.check_range("along", m.along, 0.0, 1e6);
+  f.check_range("oncoming", m.oncoming, 0.0, 1e6);
+  f.check_range("angled", m.angled, 0.0, 1e6);
+  f.check_range("crossing", m.crossing, 0.0, 1e6);
+  if (m.along + m.oncoming + m.angled + m.crossing <= 0.0)
+    f.fail("along",
+           "expected a positive weight for at least one of along, oncoming, angled, "
+           "crossing");
+  if (!(m.angled_deg > 0.0 && m.angled_deg < 90.0)) f.fail("angled_deg", "expected 0 < x < 90");
+  f.finish();
+}
+
 void read_scene(const Fields& f, DatasetConfig& c) {
   f.opt("kinds", c.kinds).opt("min_actors", c.min_actors).opt("max_actors", c.max_actors);
   f.opt("max_ahead_m", c.max_ahead_m).opt("max_behind_m", c.max_behind_m);
   f.opt("min_gap_m", c.min_gap_m).opt("yaw_jitter_deg", c.yaw_jitter_deg);
   f.opt("lateral_jitter_m", c.lateral_jitter_m);
+  if (f.has("headings")) read_headings(f.child("headings"), c.headings);
   f.opt("sensor_height_min_m", c.sensor_height_min_m);
   f.opt("sensor_height_max_m", c.sensor_height_max_m);
   f.opt("noise_sigma_min_m", c.noise_sigma_min_m).opt("noise_sigma_max_m", c.noise_sigma_max_m);

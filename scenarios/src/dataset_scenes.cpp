@@ -67,7 +67,8 @@ void place_actors(std::mt19937_64& rng, const DatasetConfig& c, const Track& tra
           std::uniform_int_distribution<int>(0, track.description().lane_count - 1)(rng);
       const double lat =
           track.lane_offset_m(lane) + U(-c.lateral_jitter_m, c.lateral_jitter_m)(rng);
-      const double yaw = track.at(s).heading_rad + U(-yaw_j, yaw_j)(rng);
+      const double turn = draw_heading_offset_rad(rng, c.headings);
+      const double yaw = track.at(s).heading_rad + turn + U(-yaw_j, yaw_j)(rng);
       const Footprint fp{track.point(s, lat), yaw, dims.length_m / 2, dims.width_m / 2};
       bool free = true;
       for (const Footprint& t : taken) free = free && !overlaps(fp, t, c.min_gap_m);
@@ -91,6 +92,16 @@ void place_actors(std::mt19937_64& rng, const DatasetConfig& c, const Track& tra
 }
 
 }  // namespace
+
+double draw_heading_offset_rad(std::mt19937_64& rng, const DatasetHeadingMix& m) {
+  if (m.oncoming == 0.0 && m.angled == 0.0 && m.crossing == 0.0) return 0.0;
+  std::discrete_distribution<int> cls({m.along, m.oncoming, m.angled, m.crossing});
+  const int k = cls(rng);
+  if (k == 0) return 0.0;
+  if (k == 1) return M_PI;
+  const double sign = std::uniform_int_distribution<int>(0, 1)(rng) ? 1.0 : -1.0;
+  return sign * (k == 2 ? m.angled_deg * M_PI / 180.0 : M_PI / 2);
+}
 
 std::vector<DatasetScene> draw_dataset_scenes(const DatasetConfig& c, const Track& track) {
   using U = std::uniform_real_distribution<double>;

@@ -117,4 +117,10 @@ std::unique_ptr<Detector> make_fcnn_detector(const DetectorParams& params) {
   return std::make_unique<FcnnDetector>(parse_fcnn_params(params));
 }
 
+std::unique_ptr<Detector> make_fcnn_apollo_detector(const DetectorParams& params) {
+  FcnnConfig c = parse_fcnn_params(fcnn_apollo_params(params));
+  c.name = "fcnn_apollo";
+  return std::make_unique<FcnnDetector>(c);
+}
+
 }  // namespace lb

@@ -38,9 +38,8 @@ bool to_bool(const std::string& key, const std::string& v) {
   throw std::invalid_argument(key + ": '" + v + "' is not true or false");
 }
 
-// Default model: models/fcnn_<variant>.onnx under $LB_SOURCE_DIR, else the working directory.
-std::string default_model(FcnnVariant variant) {
-  const std::string rel = std::string("models/fcnn_") + to_string(variant) + ".onnx";
+// A default model file `rel` (models/...) under $LB_SOURCE_DIR, else the working directory.
+std::string default_model_file(const std::string& rel) {
   if (const char* src = std::getenv("LB_SOURCE_DIR")) {
     const std::filesystem::path p = std::filesystem::path(src) / rel;
     if (std::filesystem::is_regular_file(p)) return p.string();
@@ -49,6 +48,11 @@ std::string default_model(FcnnVariant variant) {
   throw std::invalid_argument("model: no model file given and " + rel +
                               " does not exist (the project has no trained FCNN weights yet; "
                               "pass model: <file.onnx|file.prototxt>)");
+}
+
+// Default model: models/fcnn_<variant>.onnx.
+std::string default_model(FcnnVariant variant) {
+  return default_model_file(std::string("models/fcnn_") + to_string(variant) + ".onnx");
 }
 
 void parse_choices(FcnnConfig& c, const DetectorParams& p) {
@@ -141,6 +145,20 @@ FcnnConfig parse_fcnn_params(const DetectorParams& p) {
   c.model_path =
       model != p.end() && !model->second.empty() ? model->second : default_model(c.variant);
   return c;
+}
+
+DetectorParams fcnn_apollo_params(DetectorParams p) {
+  // The model card's configuration (docs/models.md, "fcnn_apollo"): the Apollo velodyne64
+  // cnnseg input the paper names (672 x 672 cells over +-70 m, 6 channels) and the
+  // post-processing chosen on the model's val split. Given params win.
+  static const std::pair<const char*, const char*> kDefaults[] = {
+      {"variant", "compact"}, {"grid", "672"},
+      {"range_m", "70"},      {"channels", "6"},
+      {"box", "amodal"},      {"objectness_thresh", "0.5"},
+      {"min_points", "3"},    {"confidence_thresh", "0.5"}};
+  for (const auto& [key, value] : kDefaults) p.emplace(key, value);
+  if (p["model"].empty()) p["model"] = default_model_file("models/fcnn_apollo.onnx");
+  return p;
 }
 
 }  // namespace lb

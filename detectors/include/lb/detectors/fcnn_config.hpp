@@ -45,6 +45,7 @@ struct Cluster2DConfig {
 };
 
 struct FcnnConfig {
+  std::string name = "fcnn";  // the detector's registry name (fcnn, fcnn_apollo)
   FcnnGridConfig grid;
   Cluster2DConfig cluster;
   FcnnVariant variant = FcnnVariant::kFull;

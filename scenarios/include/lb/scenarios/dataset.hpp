@@ -13,6 +13,7 @@
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sim/track.hpp>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,21 @@ struct DatasetCameraConfig {
   int visibility_rays = 20;            // rays per side of the 2D box grid [rays]
 };
 
+// Actor headings (docs/dataset.md, "Headings"): each actor's heading class is drawn with these
+// relative weights, then `yaw_jitter_deg` is added. With `along` the only non-zero weight no
+// class is drawn, so a config without `headings` draws the same scenes as before the option.
+struct DatasetHeadingMix {
+  double along = 1.0;        // along the track direction [relative weight]
+  double oncoming = 0.0;     // against it (+180 deg): the other carriageway [relative weight]
+  double angled = 0.0;       // at +-angled_deg to it: parked at an angle [relative weight]
+  double crossing = 0.0;     // across it (+-90 deg): a junction's crossing traffic [rel. weight]
+  double angled_deg = 45.0;  // the angled class's angle to the track direction (0, 90) [deg]
+};
+
+// The heading off the track direction of one actor, before the jitter [rad]: a class drawn by
+// the mix's weights, the sign of angled and crossing uniform. No draw when only along counts.
+double draw_heading_offset_rad(std::mt19937_64& rng, const DatasetHeadingMix& mix);
+
 struct DatasetConfig {
   std::string file;             // where it was loaded from ("" in code)
   std::string track = "monza";  // track name or path
@@ -51,6 +67,7 @@ struct DatasetConfig {
   double min_gap_m = 1.0;            // clearance between footprints (and to the ego) [m]
   double yaw_jitter_deg = 15.0;      // actor heading off the track direction, uniform +- [deg]
   double lateral_jitter_m = 0.6;     // off the lane centre, uniform +- [m]
+  DatasetHeadingMix headings;        // heading classes of the actors (along the track: default)
   double sensor_height_min_m = 1.5;  // sensor over the ground, uniform in [min, max] [m]
   double sensor_height_max_m = 2.1;  // [m]
   double noise_sigma_min_m = 0.01;   // range noise sigma, uniform in [min, max] [m]

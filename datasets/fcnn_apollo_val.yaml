@@ -1,0 +1,32 @@
+# Val split of the fcnn_apollo model (docs/models.md): its post-processing thresholds are chosen
+# on these frames only. The scene recipe of fcnn_apollo_train.yaml (64 beams, mostly L-shaped
+# views) in a section the training never saw (Rettifilo), with a seed of its own; vehicles only,
+# labelled all round, so that `lidarbench detect --labels --camera-fov 0` scores vehicles.
+track: monza
+splits:
+  - {name: val, scenes: 30, seed: 402, sections: ["Rettifilo"]}
+scene:
+  kinds: [van, car, truck, quadricycle]
+  min_actors: 3          # per scene
+  max_actors: 10
+  max_ahead_m: 50.0      # [m] along the track from the ego
+  max_behind_m: 40.0     # [m]
+  min_gap_m: 1.0         # [m] between footprints
+  yaw_jitter_deg: 10.0   # [deg] added to each heading class
+  lateral_jitter_m: 0.6  # [m]
+  headings: {along: 1, oncoming: 1, angled: 1, crossing: 1, angled_deg: 45}  # relative weights
+  sensor_height_min_m: 1.5
+  sensor_height_max_m: 2.1
+  noise_sigma_min_m: 0.01
+  noise_sigma_max_m: 0.04
+lidar:
+  model: hdl64e          # Apollo's reference LiDAR for its 672-cell cnnseg model
+  seed: 41
+grid:
+  cells: 672             # Apollo cnnseg (velodyne64): 672 x 672 cells over +-70 m, 0.208 m cells
+  range_m: 70.0
+  channels: 6            # the paper's six feature channels (Sec. III)
+write_features: false   # detect reads the point clouds only
+camera:
+  write_images: false
+  labels_outside_camera: true  # scored all round (detect --camera-fov 0)

@@ -320,8 +320,8 @@ TEST(FcnnDetector, ApolloEntryHasTheModelCardsDefaults) {
   EXPECT_EQ(c.grid.channels, 6);
   EXPECT_EQ(c.variant, lb::FcnnVariant::kCompact);
   EXPECT_EQ(c.box, lb::FcnnBoxMode::kAmodal);
-  EXPECT_DOUBLE_EQ(c.cluster.objectness_thresh, 0.5);
-  EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.5);
+  EXPECT_DOUBLE_EQ(c.cluster.objectness_thresh, 0.9);  // chosen on val (docs/models.md)
+  EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.1);
   EXPECT_EQ(c.cluster.min_points, 3);
   const fs::path shipped = fs::path(LB_SOURCE_DIR) / "models/fcnn_apollo.onnx";
   if (fs::exists(shipped)) {

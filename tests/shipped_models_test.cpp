@@ -3,7 +3,8 @@
 // scored by `lidarbench detect` with the post-processing its model card gives, and the card's
 // figures are checked: the count of vehicles found within 1 m of their centre (within 40 m),
 // give or take two (OpenCV's float sums may differ between CPUs), and for the model the card
-// says reaches it, the issue's target recall of 0.9.
+// says reaches it, the issue's target recall of 0.9. fcnn_apollo (issue 19) is checked on the first
+// frames of its own held-out sets at 64 and 16 beams.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -72,5 +73,52 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<CardFigures>& i) {
       return i.param.model.substr(0, i.param.model.find('.'));
     });
+
+// fcnn_apollo (docs/models.md, "fcnn_apollo"): the first kApolloFrames frames of its two
+// held-out sets (the 64-beam one and the same scenes at 16 beams; a split's first frames do not
+// depend on its frame count), scored as the card says; the card gives these subsets' counts.
+struct ApolloCard {
+  std::string set;     // datasets/fcnn_apollo_<set>.yaml
+  int true_positives;  // centre within 1 m
+  int vehicles;        // labelled vehicles with a point in those frames
+};
+constexpr int kApolloFrames = 10;
+
+class ShippedApollo : public ::testing::TestWithParam<ApolloCard> {};
+
+TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
+  const ApolloCard& card = GetParam();
+  const fs::path model = fs::path(kSrc) / "models" / "fcnn_apollo.onnx";
+  ASSERT_TRUE(fs::exists(model)) << model;
+  const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
+  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
+  const fs::path dir = kDir / ("apollo_" + card.set), data = dir / "eval", out = dir / "detect";
+  fs::remove_all(dir);
+  lb::DatasetConfig c =
+      lb::load_dataset_config(kSrc + "/datasets/fcnn_apollo_" + card.set + ".yaml");
+  c.splits.at(0).scenes = kApolloFrames;
+  lb::generate_dataset(c, data, false);
+  // The registered fcnn_apollo entry: its defaults are the card's configuration.
+  const std::string cmd = bin + " detect " + (data / "training" / "velodyne").string() + " --out " +
+                          out.string() + " --detector fcnn_apollo --param model=" + model.string() +
+                          " --labels " + (data / "training" / "label_2").string() + " --calib " +
+                          (data / "training" / "calib").string() + " --camera-fov 0 > " +
+                          (dir / "log.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << lb_test::slurp(dir / "log.txt");
+  const nlohmann::json r = nlohmann::json::parse(lb_test::slurp(out / "results.json"));
+  const nlohmann::json& pr = r["detectors"]["fcnn_apollo"]["exact"]["pr"]["centre_1m"];
+  const int tp = pr["tp"], fn = pr["fn"];
+  EXPECT_EQ(tp + fn, card.vehicles) << "the held-out set changed";
+  EXPECT_NEAR(tp, card.true_positives, 1) << "docs/models.md states " << card.true_positives;
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Card, ShippedApollo,
+                         ::testing::Values(ApolloCard{"eval", 29, 48},
+                                           ApolloCard{"eval16", 32, 47}),
+                         [](const ::testing::TestParamInfo<ApolloCard>& i) {
+                           return i.param.set == "eval" ? std::string("beams64")
+                                                        : std::string("beams16");
+                         });
 
 }  // namespace

@@ -154,8 +154,8 @@ DetectorParams fcnn_apollo_params(DetectorParams p) {
   static const std::pair<const char*, const char*> kDefaults[] = {
       {"variant", "compact"}, {"grid", "672"},
       {"range_m", "70"},      {"channels", "6"},
-      {"box", "amodal"},      {"objectness_thresh", "0.5"},
-      {"min_points", "3"},    {"confidence_thresh", "0.5"}};
+      {"box", "amodal"},      {"objectness_thresh", "0.9"},
+      {"min_points", "3"},    {"confidence_thresh", "0.1"}};
   for (const auto& [key, value] : kDefaults) p.emplace(key, value);
   if (p["model"].empty()) p["model"] = default_model_file("models/fcnn_apollo.onnx");
   return p;

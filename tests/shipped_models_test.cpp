@@ -83,6 +83,7 @@ struct ApolloCard {
   int vehicles;        // labelled vehicles with a point in those frames
 };
 constexpr int kApolloFrames = 10;
+void PrintTo(const ApolloCard& c, std::ostream* os) { *os << c.set; }
 
 class ShippedApollo : public ::testing::TestWithParam<ApolloCard> {};
 

@@ -56,6 +56,13 @@ detectors:
     params: {model: ../models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40,
              box: amodal, objectness_thresh: 0.5, confidence_thresh: 0.5,
              min_height_m: 0.2}
+# fcnn_apollo: the paper's FCNN configuration (Apollo cnnseg input, 672 x 672 cells over +-70 m,
+# 6 channels), trained as the paper says Apollo's was: 64-beam frames of vehicles mostly seen as
+# L-shapes, never 16 beams, never this route (docs/models.md, "fcnn_apollo"; issue 19).
+  - name: fcnn_apollo
+    params: {model: ../models/fcnn_apollo.onnx, variant: compact, grid: 672, range_m: 70,
+             channels: 6, box: amodal, objectness_thresh: 0.9, confidence_thresh: 0.1,
+             min_points: 3, min_height_m: 0.2}
 # results.json `paper_findings` and the report's table of the paper's findings (docs/paper.md).
 evaluation:
   paper_findings: true

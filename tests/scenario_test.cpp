@@ -137,8 +137,9 @@ TEST(Scenario, ModelPathResolvesOnceFromARelativeScenarioPath) {
     const lb::ScenarioConfig c =
         lb::load_scenario_file("scenarios/monza_serraglio_parabolica.yaml");
     fs::current_path(cwd);
-    ASSERT_EQ(c.detectors.size(), 3u);
+    ASSERT_EQ(c.detectors.size(), 4u);
     EXPECT_EQ(c.detectors[2].params.at("model"), "models/fcnn_compact.onnx");
+    EXPECT_EQ(c.detectors[3].params.at("model"), "models/fcnn_apollo.onnx");
     EXPECT_TRUE(c.paper_findings);  // evaluation.paper_findings: the paper's run only
     EXPECT_FALSE(
         lb::load_scenario_file(kSrc + "/scenarios/monza_inline_following.yaml").paper_findings);

@@ -131,8 +131,9 @@ TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Card, ShippedApollo,
+                         // In the park world of issue 25 (32 at 16 beams before it).
                          ::testing::Values(ApolloCard{"eval", 29, 48},
-                                           ApolloCard{"eval16", 32, 47}),
+                                           ApolloCard{"eval16", 34, 47}),
                          [](const ::testing::TestParamInfo<ApolloCard>& i) {
                            return i.param.set == "eval" ? std::string("beams64")
                                                         : std::string("beams16");

@@ -244,7 +244,8 @@ TEST(AssertionParse, MetricPathsAreCheckedAgainstTheSchema) {
     EXPECT_EQ(metric_error(ok), "") << ok;
   EXPECT_EQ(metric_error("availabilty"),
             "s.yaml:1: field 'assertions[0].metric': no metric 'availabilty': no 'availabilty' "
-            "(valid: availability, availability_by_phase, by_phase, by_range, detected, "
+            "(valid: availability, availability_by_phase, availability_centre_1m, by_phase, "
+            "by_range, centred_1m, detected, "
             "false_positives, frame_ms, frames, hits, id_switches, length, misses, pr, "
             "precision, recall, roi, stage_ms, static_detections, tracking, width, x_loc, "
             "y_loc, yaw_error)");

@@ -143,9 +143,28 @@ TEST(Metrics, MissesLowerAvailabilityOnlyInTheirPhase) {
   EXPECT_DOUBLE_EQ(*m.target.availability, 0.8);
   EXPECT_DOUBLE_EQ(*m.by_phase.at("following").availability, 1.0);
   EXPECT_DOUBLE_EQ(*m.by_phase.at("overtaking").availability, 0.6);
+  // Every detection lies 1.0 m ahead of the target: within 1 m, so centred as well.
+  EXPECT_EQ(m.target.centred_1m, 8u);
+  EXPECT_DOUBLE_EQ(*m.target.availability_centre_1m, 0.8);
   EXPECT_EQ(m.misses, 2u);
   EXPECT_DOUBLE_EQ(*m.recall, 0.8);
   EXPECT_DOUBLE_EQ(*m.target.x_loc.mean, 1.0);
+}
+
+TEST(Metrics, CentredWithinOneMetreIsApartFromAvailability) {
+  Evaluator ev;
+  for (int i = 0; i < 4; ++i) {
+    EvalFrame f = frame(i, "following", {target(15, 0)});
+    // A box on the near face, 1.5 m short (within the 4 m gate, not within 1 m), then 0.5 m.
+    f.detections["fcnn"].obstacles = {obstacle(i < 3 ? 13.5 : 14.5, 0)};
+    ev.add(f);
+  }
+  const auto m = ev.metrics().detectors.at("fcnn").exact;
+  EXPECT_DOUBLE_EQ(*m.target.availability, 1.0);
+  EXPECT_EQ(m.target.centred_1m, 1u);
+  EXPECT_DOUBLE_EQ(*m.by_phase.at("following").availability_centre_1m, 0.25);
+  const auto j = lb::eval::to_json(ev.metrics())["detectors"]["fcnn"]["exact"];
+  EXPECT_DOUBLE_EQ(j["availability_centre_1m"].get<double>(), 0.25);
 }
 
 TEST(Metrics, FalsePositiveLowersPrecision) {

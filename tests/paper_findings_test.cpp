@@ -24,11 +24,13 @@ void set_sizes(DetectorMetrics& d, double l, double sl, double w, double sw) {
   d.rtk.target.width = {100, w, sw};
 }
 
-TargetMetrics phase(std::size_t frames, std::size_t detected) {
+TargetMetrics phase(std::size_t frames, std::size_t detected, std::size_t centred_1m) {
   TargetMetrics t;
   t.frames = frames;
   t.detected = detected;
   t.availability = double(detected) / double(frames);
+  t.centred_1m = centred_1m;
+  t.availability_centre_1m = double(centred_1m) / double(frames);
   return t;
 }
 
@@ -43,9 +45,9 @@ RunMetrics synthetic() {
   DetectorMetrics& f = m.detectors["fcnn"];
   set_x(f, 0.8, 0.9);
   set_sizes(f, 4.9, 0.7, 2.5, 0.3);
-  f.exact.by_phase["following"] = phase(200, 200);
-  f.exact.by_phase["offset_following"] = phase(700, 665);
-  f.exact.by_phase["overtaking"] = phase(100, 35);
+  f.exact.by_phase["following"] = phase(200, 200, 10);  // seen, but a box on the back face
+  f.exact.by_phase["offset_following"] = phase(700, 665, 560);
+  f.exact.by_phase["overtaking"] = phase(100, 35, 20);
   m.rtk_minus_exact_x = {1000, -1.28, 0.03, 1.28};
   m.rtk_minus_exact_y = {1000, 0.01, 0.02, 0.02};
   return m;
@@ -92,9 +94,12 @@ TEST(PaperFindings, RulesDecideEachRow) {
   EXPECT_FALSE(blind.reproduced);  // it sees the van in line
   EXPECT_EQ(blind.reason,
             "in-line following 1.00 (n 200 frames), other phases 0.88 (n 800); bounds < 0.3 "
-            "and >= 0.7");
-  ASSERT_EQ(blind.bench.size(), 2u);
+            "and >= 0.7; centre within 1 m: in line 0.05, other phases 0.72 (a box on the face "
+            "it sees counts in availability, within the 4 m gate)");
+  ASSERT_EQ(blind.bench.size(), 4u);
   EXPECT_DOUBLE_EQ(*blind.bench[1].value, 700.0 / 800.0);
+  EXPECT_DOUBLE_EQ(*blind.bench[2].value, 0.05);
+  EXPECT_DOUBLE_EQ(*blind.bench[3].value, 580.0 / 800.0);
   const PaperFinding& g = row(v, "FCNN input: Apollo cnnseg, 672 x 672 cells, 6 channels", "fcnn");
   EXPECT_FALSE(g.reproduced);
   EXPECT_EQ(g.reason, "256 cells over +-40 m (0.312 m a cell), 6 channels");
@@ -114,9 +119,9 @@ TEST(PaperFindings, SignsBoundsAndTheGridDecideTheOtherWay) {
   set_x(m.detectors["fcnn"], -0.2, 2.5);
   set_sizes(m.detectors["geometric"], 0.94, 1.18, 2.23, 0.52);  // E[l] below 4.03 - 1.7
   // Exactly at the bounds: 0.3 is not below 0.3; 0.7 is at least 0.7.
-  m.detectors["fcnn"].exact.by_phase["following"] = phase(10, 3);
+  m.detectors["fcnn"].exact.by_phase["following"] = phase(10, 3, 3);
   m.detectors["fcnn"].exact.by_phase.erase("overtaking");
-  m.detectors["fcnn"].exact.by_phase["offset_following"] = phase(10, 7);
+  m.detectors["fcnn"].exact.by_phase["offset_following"] = phase(10, 7, 7);
   m.rtk_minus_exact_x.mean = -1.2;  // 0.1 from the paper's -1.3
   const auto v = lb::eval::paper_findings(m, grid(672, 6, 70));
   EXPECT_FALSE(row(v, "geometric x offset vs RTK", "geometric").reproduced);
@@ -126,7 +131,7 @@ TEST(PaperFindings, SignsBoundsAndTheGridDecideTheOtherWay) {
   EXPECT_FALSE(row(v, "FCNN sigma_x below geometric sigma_x", "fcnn").reproduced);  // 2.5 > 2.09
   EXPECT_TRUE(row(v, "FCNN input: Apollo cnnseg, 672 x 672 cells, 6 channels", "fcnn").reproduced);
   EXPECT_FALSE(row(v, "RTK ground truth carries the antenna's lever-arm offset", "").reproduced);
-  m.detectors["fcnn"].exact.by_phase["following"] = phase(10, 2);  // 0.2 < 0.3, others 0.7
+  m.detectors["fcnn"].exact.by_phase["following"] = phase(10, 2, 2);  // 0.2 < 0.3, others 0.7
   EXPECT_TRUE(
       row(lb::eval::paper_findings(m), "FCNN gives no detection while following in line", "fcnn")
           .reproduced);
@@ -135,7 +140,7 @@ TEST(PaperFindings, SignsBoundsAndTheGridDecideTheOtherWay) {
 TEST(PaperFindings, EveryFcnnIsScoredAndAMissingGridIsSaid) {
   RunMetrics m = synthetic();
   m.detectors["fcnn_apollo"] = m.detectors["fcnn"];
-  m.detectors["fcnn_apollo"].exact.by_phase["following"] = phase(200, 10);
+  m.detectors["fcnn_apollo"].exact.by_phase["following"] = phase(200, 10, 10);
   m.detectors["geometric_lshape"] = m.detectors["geometric"];
   set_x(m.detectors["geometric_lshape"], -1.0, 0.5);
   const auto v = lb::eval::paper_findings(m, grid(672, 6, 70));

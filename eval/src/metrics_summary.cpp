@@ -1,4 +1,5 @@
 // Summaries of the accumulated values: means, deviations, ratios, percentiles, AP.
+#include <cmath>
 #include <lb/core/error.hpp>
 #include <lb/eval/metrics_accum.hpp>
 #include <lb/eval/metrics_stats.hpp>
@@ -20,6 +21,9 @@ TargetMetrics summarise(const TargetAccum& a) {
   m.frames = a.frames;
   m.detected = a.detected;
   m.availability = ratio(a.detected, a.frames);
+  for (std::size_t i = 0; i < a.dx.size(); ++i)
+    m.centred_1m += std::hypot(a.dx[i], a.dy[i]) <= 1.0 ? 1 : 0;
+  m.availability_centre_1m = ratio(m.centred_1m, a.frames);
   m.x_loc = offset_stats(a.dx);
   m.y_loc = offset_stats(a.dy);
   m.length = size_stats(a.l);

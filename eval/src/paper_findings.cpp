@@ -68,15 +68,20 @@ PaperFinding x_offset(const std::string& name, const DetectorMetrics& d, const P
   return f;
 }
 
-// Frames and detections over every phase but `except`.
-std::pair<std::size_t, std::size_t> other_phases(const GtMetrics& g, const std::string& except) {
-  std::size_t frames = 0, detected = 0;
+// Frames, detections and detections centred within 1 m over every phase but `except`.
+struct PhaseCounts {
+  std::size_t frames = 0, detected = 0, centred_1m = 0;
+};
+
+PhaseCounts other_phases(const GtMetrics& g, const std::string& except) {
+  PhaseCounts n;
   for (const auto& [phase, t] : g.by_phase)
     if (phase != except) {
-      frames += t.frames;
-      detected += t.detected;
+      n.frames += t.frames;
+      n.detected += t.detected;
+      n.centred_1m += t.centred_1m;
     }
-  return {frames, detected};
+  return n;
 }
 
 PaperFinding inline_blindness(const std::string& name, const DetectorMetrics& d,
@@ -90,11 +95,16 @@ PaperFinding inline_blindness(const std::string& name, const DetectorMetrics& d,
                  ""};
   const auto it = d.exact.by_phase.find("following");
   const TargetMetrics inline_m = it == d.exact.by_phase.end() ? TargetMetrics{} : it->second;
-  const auto [frames, detected] = other_phases(d.exact, "following");
-  const std::optional<double> other =
-      frames ? std::optional<double>(double(detected) / double(frames)) : std::nullopt;
+  const PhaseCounts n = other_phases(d.exact, "following");
+  const std::size_t frames = n.frames;
+  const auto share = [frames](std::size_t k) {
+    return frames ? std::optional<double>(double(k) / double(frames)) : std::nullopt;
+  };
+  const std::optional<double> other = share(n.detected);
   f.bench = {{"availability_following", inline_m.availability},
-             {"availability_other_phases", other}};
+             {"availability_other_phases", other},
+             {"centre_1m_following", inline_m.availability_centre_1m},
+             {"centre_1m_other_phases", share(n.centred_1m)}};
   if (!inline_m.availability || !other) {
     f.reason = "no in-line following frames with the target (or no other phase) in this run";
     return f;
@@ -105,7 +115,10 @@ PaperFinding inline_blindness(const std::string& name, const DetectorMetrics& d,
              std::to_string(inline_m.frames) + " frames), other phases " + fmt(other, "%.2f") +
              " (n " + std::to_string(frames) + "); bounds < " +
              fmt(c.blind_max_availability, "%.1f") +
-             " and >= " + fmt(c.seen_min_availability, "%.1f");
+             " and >= " + fmt(c.seen_min_availability, "%.1f") + "; centre within 1 m: in line " +
+             fmt(inline_m.availability_centre_1m, "%.2f") + ", other phases " +
+             fmt(share(n.centred_1m), "%.2f") +
+             " (a box on the face it sees counts in availability, within the 4 m gate)";
   return f;
 }
 

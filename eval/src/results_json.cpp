@@ -41,6 +41,8 @@ json target_json(const TargetMetrics& t) {
   return {{"frames", t.frames},
           {"detected", t.detected},
           {"availability", num(t.availability)},
+          {"centred_1m", t.centred_1m},
+          {"availability_centre_1m", num(t.availability_centre_1m)},
           {"x_loc", offset_json(t.x_loc, "m")},
           {"y_loc", offset_json(t.y_loc, "m")},
           {"length", size_json(t.length)},

@@ -115,6 +115,11 @@ struct TargetMetrics {
   std::size_t frames = 0;              // frames with the target in the evaluated area
   std::size_t detected = 0;            // of those, frames where an obstacle was associated with it
   std::optional<double> availability;  // detected / frames
+  // Of the detected frames, those whose obstacle centre lay within 1 m (BEV) of the target's: a
+  // detection the tight centre_1m criterion would also accept. availability_centre_1m =
+  // centred_1m / frames (a box on one face only counts in availability, not here).
+  std::size_t centred_1m = 0;
+  std::optional<double> availability_centre_1m;
   OffsetStats x_loc, y_loc;  // estimate - ground truth, sensor x (forward) and y (left) [m]
   SizeStats length, width;   // estimated size of the associated obstacle [m]
 };

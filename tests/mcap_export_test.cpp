@@ -23,6 +23,7 @@
 #include <optional>
 #include <set>
 
+#include "bagged_run.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -68,17 +69,7 @@ class McapExport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     fs::remove_all(kDir);
-    lb::ScenarioConfig cfg =
-        lb::load_scenario_file(std::string(LB_SOURCE_DIR) + "/scenarios/ci/following.yaml");
-    cfg.duration_s = 1.0;
-    cfg.outputs.frames = lb::FrameFormat::kPcd;
-    cfg.outputs.mcap = true;
-    cfg.assertions.clear();
-    cfg.detectors = {{"geometric", "", {{"tracking", "false"}}}};
-    lb::RunOptions opt;
-    opt.out_dir = kRun;
-    opt.progress = false;
-    lb::run_scenario(cfg, opt);
+    lb_test::run_bagged_following(kRun);
   }
   static void TearDownTestSuite() { fs::remove_all(kDir); }
 };

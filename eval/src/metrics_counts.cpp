@@ -15,18 +15,22 @@ double footprint_distance_m(const Box3& b, const Eigen::Vector2d& p) {
 }
 
 // The nearest visible static object within `gate_m` of each obstacle's centre (many obstacles
-// may take one object: a long barrier often comes in several clusters).
-std::vector<const std::string*> static_classes(const std::vector<Obstacle>& obs,
-                                               const std::vector<StaticGt>& statics,
-                                               double gate_m) {
-  std::vector<const std::string*> out(obs.size(), nullptr);
+// may take one object: a long barrier often comes in several clusters), and its distance.
+struct NearestStatic {
+  const std::string* cls = nullptr;  // nullptr: none within the gate
+  double distance_m = 0.0;
+};
+
+std::vector<NearestStatic> nearest_statics(const std::vector<Obstacle>& obs,
+                                           const std::vector<StaticGt>& statics, double gate_m) {
+  std::vector<NearestStatic> out(obs.size());
   for (std::size_t i = 0; i < obs.size(); ++i) {
     double best = gate_m;
     for (const StaticGt& g : statics) {
       const double d = footprint_distance_m(g.box_sensor, obs[i].centre.head<2>());
-      if (d <= best && (!out[i] || d < best)) {
+      if (d <= best && (!out[i].cls || d < best)) {
         best = d;
-        out[i] = &g.cls;
+        out[i] = {&g.cls, d};
       }
     }
   }
@@ -47,8 +51,13 @@ FrameAssociations associate_frame(const std::vector<Box3>& gt, const std::vector
   a.gate = associate_nearest(det_xy, gt_xy, c.gate_m);
   for (const MatchCriterion& k : c.pr_criteria)
     a.pr.push_back(associate_by_confidence(det, a.conf, gt, k));
-  a.static_cls = static_classes(obs, statics, c.static_gate_m);
-  a.near_cls = static_classes(obs, statics, c.fp_near_static_m);
+  // One search over the wider of the two gates: the nearest object within it is also the
+  // nearest within the narrower one when it lies that close.
+  const double gate_m = std::max(c.static_gate_m, c.fp_near_static_m);
+  for (const NearestStatic& n : nearest_statics(obs, statics, gate_m)) {
+    a.static_cls.push_back(n.cls && n.distance_m <= c.static_gate_m ? n.cls : nullptr);
+    a.near_cls.push_back(n.cls && n.distance_m <= c.fp_near_static_m ? n.cls : nullptr);
+  }
   return a;
 }
 

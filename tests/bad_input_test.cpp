@@ -372,6 +372,37 @@ TEST(PcdHeaderRegression, ClaimedPointsMustFitTheData) {
   EXPECT_EQ(config_error_field(write_file("empty.pcd", cloud("0", "binary", 0))), "(accepted)");
 }
 
+// pcd_fuzz (CI, 2026-12-21): a SIZE line before FIELDS and again after it made PCL 1.13
+// crash (SIGSEGV); the format's order, each line once, is required.
+TEST(PcdHeaderRegression, HeaderLinesInTheFormatsOrderOnce) {
+  const std::string tail =
+      "TYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_EQ(config_error_field(
+                write_file("ordered.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n" + tail)),
+            "(accepted)");
+  EXPECT_EQ(config_error_field(write_file(
+                "size_first.pcd", "SIZE 4 4 4\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n" + tail)),
+            "VERSION");
+  EXPECT_EQ(config_error_field(write_file(
+                "repeated.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nSIZE 4 4 4\n" + tail)),
+            "SIZE");
+}
+
+// pcd_fuzz: an empty binary_compressed cloud whose sizes claim 1.1 GB uncompressed (PCL
+// allocates what the file claims, whatever WIDTH says).
+TEST(PcdHeaderRegression, EmptyCompressedCloudMustClaimNoBytes) {
+  const std::string h =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\n"
+      "HEIGHT 1\nPOINTS 0\nDATA binary_compressed\n";
+  const std::string zero(8, '\0');
+  std::string huge = zero;
+  huge[4] = '\x30';
+  huge[7] = '\x46';  // 0x46000030 uncompressed bytes
+  EXPECT_EQ(config_error_field(write_file("empty_c.pcd", h)), "(accepted)");
+  EXPECT_EQ(config_error_field(write_file("empty_c0.pcd", h + zero)), "(accepted)");
+  EXPECT_EQ(config_error_field(write_file("empty_c_huge.pcd", h + huge)), "DATA");
+}
+
 // pcd_fuzz: `SIZE 2` with `TYPE F` gave PCL a 2-byte field that the float read overran.
 TEST(PcdReadRegression, FieldSmallerThanItsTypeIsAConfigError) {
   const fs::path p =

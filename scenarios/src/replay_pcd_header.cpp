@@ -30,6 +30,7 @@ struct PcdHeader {
 PcdHeader read_header(std::ifstream& in, const std::string& f) {
   PcdHeader h;
   std::string line;
+  int last_index = -1;  // position in kKeys of the last header line read
   for (int n = 1; n <= 100 && std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
@@ -37,9 +38,17 @@ PcdHeader read_header(std::ifstream& in, const std::string& f) {
     if (!(ls >> key) || key[0] == '#') continue;
     static const char* const kKeys[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                         "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
-    bool known = false;
-    for (const char* k : kKeys) known = known || key == k;
-    if (!known) throw ConfigError(f, n, key, "not a PCD header line (bad PCD header)");
+    int index = -1;
+    for (int k = 0; k < 10; ++k)
+      if (key == kKeys[k]) index = k;
+    if (index < 0) throw ConfigError(f, n, key, "not a PCD header line (bad PCD header)");
+    // The format fixes the order and each line appears once; PCL 1.13 crashes (SIGSEGV) on a
+    // SIZE line before FIELDS that is repeated after it (found by pcd_fuzz).
+    if (index <= last_index)
+      throw ConfigError(f, n, key,
+                        "out of order or repeated (expected VERSION FIELDS SIZE TYPE COUNT WIDTH "
+                        "HEIGHT VIEWPOINT POINTS DATA, each once)");
+    last_index = index;
     std::vector<std::string> values;
     for (std::string v; ls >> v;) values.push_back(v);
     h.kv[key] = values;
@@ -104,12 +113,15 @@ void check_compressed_sizes(PcdHeader& h, const std::string& f, const std::files
                             std::uint64_t file_bytes) {
   const std::uint64_t points =
       h.kv.count("POINTS") ? std::stoull(h.kv["POINTS"][0]) : std::stoull(h.kv["WIDTH"][0]);
-  if (points == 0) return;
   unsigned char b[8] = {};
   std::ifstream in(file, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(h.data_offset));
-  if (!in.read(reinterpret_cast<char*>(b), 8))
+  // An empty cloud may end at its header; if it has sizes, PCL still allocates the claimed
+  // uncompressed size (WIDTH 0 claiming 1.1 GB ran pcd_fuzz out of memory), checked below.
+  if (!in.read(reinterpret_cast<char*>(b), 8)) {
+    if (points == 0) return;
     throw ConfigError(f, h.line_of["DATA"], "DATA", "binary_compressed data without its sizes");
+  }
   const auto u32 = [&](int at) {
     return std::uint64_t(b[at]) | std::uint64_t(b[at + 1]) << 8 | std::uint64_t(b[at + 2]) << 16 |
            std::uint64_t(b[at + 3]) << 24;
@@ -121,7 +133,8 @@ void check_compressed_sizes(PcdHeader& h, const std::string& f, const std::files
                       "binary_compressed claims " + std::to_string(uncompressed) +
                           " uncompressed bytes; " + std::to_string(points) + " points are " +
                           std::to_string(expected));
-  if (compressed > file_bytes - h.data_offset - 8 || compressed * kMaxCompressionRatio < expected)
+  if (compressed > file_bytes - h.data_offset - 8 ||
+      (expected > 0 && compressed * kMaxCompressionRatio < expected))
     throw ConfigError(f, h.line_of["DATA"], "DATA",
                       "binary_compressed claims " + std::to_string(compressed) +
                           " compressed bytes: not in the file or too few for its points");

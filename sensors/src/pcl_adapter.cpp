@@ -179,7 +179,15 @@ LidarFrame read_pcd(const std::filesystem::path& path) {
   pcl::PCDReader reader;
   // PCL prints its own error lines on stderr; the ConfigError below is the one message.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  if (reader.read(path.string(), blob) < 0)
+  // PCL's reader also throws standard exceptions on some bad headers (std::length_error from
+  // a huge ASCII field count, found by pcd_fuzz): the same one-line error as a failed read.
+  int read_status = -1;
+  try {
+    read_status = reader.read(path.string(), blob);
+  } catch (const std::exception&) {
+    read_status = -1;
+  }
+  if (read_status < 0)
     throw ConfigError(path.string(), 0, "", "not a readable PCD file (bad header or data)");
   const pcl::PCLPointField* fx = find_field(blob, "x");
   const pcl::PCLPointField* fy = find_field(blob, "y");

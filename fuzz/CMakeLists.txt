@@ -1,6 +1,6 @@
 # libFuzzer targets (docs/reliability.md): one executable per fuzz/<parser>_fuzz.cpp, built with
 # -DLB_FUZZ=ON (clang). Targets of sensors/ parsers link lb_sensors only (a shorter build).
-set(lb_fuzz_sensors_only pcap_fuzz kitti_bin_fuzz)
+set(lb_fuzz_sensors_only pcap_fuzz kitti_bin_fuzz ros2_objects_fuzz)
 file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
 foreach(src ${fuzz_srcs})
   get_filename_component(name ${src} NAME_WE)

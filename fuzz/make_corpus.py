@@ -285,3 +285,51 @@ cloud = [(10.0, 0.5, -1.2, 40.0, 3, 0.0), (12.5, -0.5, -1.1, 90.0, 4, 0.001)]
 put("mcap", "chunked.mcap", mcap([(100, point_cloud2(cloud)), (200, point_cloud2(cloud, 2))]))
 put("mcap", "unchunked.mcap", mcap([(100, point_cloud2(cloud[:1]))], chunked=False))
 put("mcap", "empty_cloud.mcap", mcap([(5, point_cloud2([]))]))
+
+
+# --- ros2_objects (Autoware's DetectedObjects and tier4's ...WithFeature in CDR) -------------
+# Field order from autoware_perception_msgs and tier4_perception_msgs (sensors/.../ros2_objects.hpp).
+def detected_object(c, x, y, label=1, footprint=()):
+    c.put("f", 0.9)  # existence_probability
+    c.put("I", 1)
+    c.put("B", label)
+    c.put("f", 0.8)
+    for v in (x, y, 0.0, 0.0, 0.0, 0.0, 1.0) + (0.0,) * 36:  # position, orientation, covariance
+        c.put("d", v)
+    c.put("B", 0)  # has_position_covariance
+    c.put("B", 2)  # orientation_availability: AVAILABLE
+    for v in (1.0, 0.0, 0.0, 0.0, 0.0, 0.0) + (0.0,) * 36:  # linear, angular, covariance
+        c.put("d", v)
+    c.put("B", 1)
+    c.put("B", 0)
+    c.put("B", 2 if footprint else 0)  # shape type: POLYGON or BOUNDING_BOX
+    c.put("I", len(footprint))
+    for p in footprint:
+        for v in p:
+            c.put("f", v)
+    for v in (5.0, 2.0, 2.2):
+        c.put("d", v)
+
+
+def detected_objects(objects, with_feature=False):
+    c = Cdr()
+    c.put("i", 3)
+    c.put("I", 500)
+    c.string("base_link")
+    c.put("I", len(objects))
+    for o in objects:
+        detected_object(c, *o)
+        if with_feature:  # feature.cluster (an empty PointCloud2) and feature.roi
+            cloud = point_cloud2([])[4:]
+            c.b += b"\0" * (-len(c.b) % 4) + cloud
+            for v in (0, 0, 0, 0):
+                c.put("I", v)
+            c.put("B", 0)
+    return c.data()
+
+
+put("ros2_objects", "two_boxes.cdr", detected_objects([(10.0, 1.0), (-20.0, 3.5, 2)]))
+put("ros2_objects", "polygon.cdr",
+    detected_objects([(8.0, -2.0, 1, [(2.5, 1.0, 0.0), (-2.5, 1.0, 0.0), (0.0, -1.0, 0.0)])]))
+put("ros2_objects", "empty.cdr", detected_objects([]))
+put("ros2_objects", "with_feature.cdr", detected_objects([(12.0, 0.5)], with_feature=True))

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <lb/sensors/ros2_objects.hpp>
 #include <random>
 #include <set>
@@ -214,4 +216,31 @@ TEST(Ros2DetectedObjects, DamagedBytesRefusedOrDecoded) {
     }
   }
   EXPECT_GT(refused, 0u);  // some damage hits a length or the encapsulation header
+}
+
+// The fuzz seeds (fuzz/make_corpus.py) are an independent Python encoder of the same layout:
+// the decoder reads them to the values the script wrote.
+TEST(Ros2DetectedObjects, PythonWrittenFuzzSeedsDecode) {
+  const auto read = [](const std::string& name) {
+    std::ifstream in(std::string(LB_SOURCE_DIR) + "/fuzz/corpus/ros2_objects/" + name,
+                     std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const ros2::DetectedObjects two = ros2::decode_detected_objects(read("two_boxes.cdr"));
+  EXPECT_EQ(two.header.frame_id, "base_link");
+  ASSERT_EQ(two.objects.size(), 2u);
+  EXPECT_EQ(two.objects[0].kinematics.position.x, 10.0);
+  EXPECT_EQ(two.objects[1].kinematics.position.y, 3.5);
+  EXPECT_EQ(two.objects[1].classification.at(0).label, ros2::ObjectClassification::kTruck);
+  EXPECT_EQ(two.objects[0].shape.dimensions.x, 5.0);
+  const ros2::DetectedObjects poly = ros2::decode_detected_objects(read("polygon.cdr"));
+  ASSERT_EQ(poly.objects.size(), 1u);
+  EXPECT_EQ(poly.objects[0].shape.type, ros2::Shape::kPolygon);
+  ASSERT_EQ(poly.objects[0].shape.footprint.size(), 3u);
+  EXPECT_EQ(poly.objects[0].shape.footprint[1].x, -2.5f);
+  EXPECT_TRUE(ros2::decode_detected_objects(read("empty.cdr")).objects.empty());
+  const ros2::DetectedObjectsWithFeature wf =
+      ros2::decode_detected_objects_with_feature(read("with_feature.cdr"));
+  ASSERT_EQ(wf.feature_objects.size(), 1u);
+  EXPECT_EQ(wf.feature_objects[0].object.kinematics.position.x, 12.0);
 }

@@ -31,6 +31,7 @@ target_link_libraries(lb_detectors PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
 lb_add_library(lb_eval eval lb_core Boost::headers)
 lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(lidarbench ${app_srcs})

@@ -1,5 +1,6 @@
-// `lidarbench run [SCENARIO] [--out DIR] [--threads N] [--resume]`: the default scenario (the
-// paper's run) end to end; --resume continues a stopped run (docs/reliability.md).
+// `lidarbench run [SCENARIO] [--out DIR] [--threads N] [--serial-detectors] [--resume]`: the
+// default scenario (the paper's run) end to end; --resume continues a stopped run
+// (docs/reliability.md).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -23,6 +24,7 @@ struct RunArgs {
   std::string out;
   bool quiet = false;
   int threads = 0;
+  bool serial_detectors = false;
   bool resume = false;
 };
 
@@ -35,6 +37,7 @@ void run_command(const RunArgs& a) {
   opt.out_dir = a.out;
   opt.progress = !a.quiet;
   opt.threads = a.threads;
+  opt.parallel_detectors = !a.serial_detectors;
   opt.resume = a.resume;
   // SIGINT / SIGTERM stop the run cleanly between ticks.
   std::signal(SIGINT, on_signal);
@@ -68,6 +71,9 @@ void add_run_command(CLI::App& root) {
   cmd->add_option("--threads", args->threads,
                   "Threads of the libraries' pools (OpenCV, for the FCNN); 0 = their defaults")
       ->check(CLI::Range(0, kMaxThreads));
+  cmd->add_flag("--serial-detectors", args->serial_detectors,
+                "Run a frame's detectors one after the other on the run's thread, not each on a "
+                "thread of its own beside the simulation (the outputs are the same)");
   cmd->add_flag("--resume", args->resume,
                 "Continue the stopped (incomplete) run in --out DIR; outputs as if never stopped");
   cmd->callback([args] { run_command(*args); });

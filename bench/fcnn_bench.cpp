@@ -101,6 +101,29 @@ BENCHMARK(BM_FcnnStages)
     ->MinTime(2.0)
     ->UseRealTime();
 
+// The decoding (sigmoids, mask) at 672 over +-70 m on the VLP-16-like frame: arg 0 every cell,
+// arg 1 the confidence and class sigmoids in non-empty cells only (the detector's default);
+// run in one process so that their ratio holds on a loaded machine.
+void BM_FcnnDecode(benchmark::State& state) {
+  lb::FcnnGridConfig g;
+  g.cells = 672;
+  g.range_m = 70.0;
+  const lb::FcnnFeatures f = lb::fcnn_features(vlp16_like_frame(), g);
+  lb::FcnnRawOutput raw;
+  raw.rows = raw.cols = 672;
+  raw.data.resize(static_cast<std::size_t>(lb::kFcnnOutputChannels) * 672 * 672);
+  for (std::size_t i = 0; i < raw.data.size(); ++i)
+    raw.data[i] = static_cast<float>(4.0 * std::sin(0.001 * static_cast<double>(i)));
+  const auto cells =
+      state.range(0) == 0 ? lb::FcnnDecodeCells::kAll : lb::FcnnDecodeCells::kNonEmpty;
+  lb::FcnnMaps maps;
+  for (auto _ : state) {
+    lb::decode_fcnn_output(raw, f, maps, cells);
+    benchmark::DoNotOptimize(maps.data.data());
+  }
+}
+BENCHMARK(BM_FcnnDecode)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // Cluster2D alone at 672 with every cell an object cell pointing at itself (worst case).
 void BM_Cluster2DAllCells(benchmark::State& state) {
   lb::FcnnMaps maps = lb::make_fcnn_maps(672, 672);

@@ -199,9 +199,51 @@ TEST(FcnnOneDnn, BackendAndPrecisionParameters) {
   EXPECT_EQ(message({{"model", model}, {"backend", "mkl"}}),
             "backend: 'mkl' is not onednn, opencv or cuda");
   EXPECT_EQ(message({{"model", model}, {"precision", "fp16"}}),
-            "precision: 'fp16' is not fp32 or bf16");
+            "precision: 'fp16' is not fp32, bf16 or auto");
   EXPECT_EQ(message({{"model", model}, {"backend", "opencv"}, {"precision", "bf16"}}),
             "precision: 'bf16' needs backend: onednn");
+  EXPECT_EQ(lb::parse_fcnn_params({{"model", model}, {"precision", "auto"}}).precision,
+            lb::FcnnPrecision::kAuto);
+  // auto is no error on OpenCV: it falls back to fp32 there.
+  EXPECT_EQ(message({{"model", model}, {"backend", "opencv"}, {"precision", "auto"}}), "no error");
+}
+
+TEST(FcnnOneDnn, AutoPrecisionIsTheMachinesBf16OrFp32) {
+  const bool bf16 = lb::fcnn_precision_available(lb::FcnnPrecision::kBf16);
+  EXPECT_TRUE(lb::fcnn_precision_available(lb::FcnnPrecision::kAuto));
+  EXPECT_EQ(lb::resolve_fcnn_precision(lb::FcnnPrecision::kAuto, lb::FcnnBackend::kOneDnn),
+            bf16 ? lb::FcnnPrecision::kBf16 : lb::FcnnPrecision::kFp32);
+  EXPECT_EQ(lb::resolve_fcnn_precision(lb::FcnnPrecision::kAuto, lb::FcnnBackend::kOpenCvCpu),
+            lb::FcnnPrecision::kFp32);
+  for (const lb::FcnnBackend b : {lb::FcnnBackend::kOneDnn, lb::FcnnBackend::kOpenCvCpu})
+    EXPECT_EQ(lb::resolve_fcnn_precision(lb::FcnnPrecision::kFp32, b), lb::FcnnPrecision::kFp32);
+  EXPECT_EQ(lb::resolve_fcnn_precision(lb::FcnnPrecision::kBf16, lb::FcnnBackend::kOneDnn),
+            lb::FcnnPrecision::kBf16);
+  EXPECT_STREQ(lb::to_string(lb::FcnnPrecision::kAuto), "auto");
+}
+
+// auto gives exactly the outputs of the precision it resolves to, frame after frame: a run on one
+// machine is reproducible bit for bit.
+TEST(FcnnOneDnn, AutoPrecisionIsDeterministic) {
+  const lb::FcnnArchitecture arch = lb::fcnn_architecture(lb::FcnnVariant::kCompact, 6);
+  const lb::FcnnWeights w = lb::random_fcnn_weights(arch, 5);
+  const lb::FcnnPrecision resolved =
+      lb::resolve_fcnn_precision(lb::FcnnPrecision::kAuto, lb::FcnnBackend::kOneDnn);
+  lb::FcnnNet autonet = build(arch, w, lb::FcnnBackend::kOneDnn, lb::FcnnPrecision::kAuto);
+  lb::FcnnNet fixed = build(arch, w, lb::FcnnBackend::kOneDnn, resolved);
+  const lb::FcnnFeatures f = features(128, 30.0, 8000, 23);
+  const lb::FcnnRawOutput first = autonet.forward(f);
+  EXPECT_EQ(first.data, fixed.forward(f).data);
+  EXPECT_EQ(first.data, autonet.forward(f).data);  // the same net again
+  // The detector reports what ran.
+  lb::FcnnConfig c;
+  c.variant = lb::FcnnVariant::kCompact;
+  c.precision = lb::FcnnPrecision::kAuto;
+  c.grid.cells = 128;
+  c.grid.range_m = 30.0;
+  c.grid.channels = 6;
+  const lb::FcnnDetector det(c, build(arch, w, lb::FcnnBackend::kOneDnn, c.precision));
+  EXPECT_EQ(det.config().precision, resolved);
 }
 
 }  // namespace

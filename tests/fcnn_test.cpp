@@ -1,7 +1,9 @@
 // FCNN detector: feature channels, grid mapping, the network's shapes and model files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
@@ -224,6 +226,69 @@ TEST(FcnnNetwork, OutputShapeAndEmptyCellMask) {
   }
   EXPECT_GT(empty, 0);
   EXPECT_GT(full, 0);
+}
+
+// Decoding only the non-empty cells' confidence and classes (the detector's default) changes no
+// value Cluster2D reads: the same maps where it reads them, the same clusters, bit for bit.
+TEST(FcnnNetwork, DecodingNonEmptyCellsOnlyGivesTheSameClusters) {
+  const lb::FcnnArchitecture arch = lb::fcnn_architecture(lb::FcnnVariant::kCompact, 6);
+  lb::FcnnNet net =
+      lb::FcnnNet::build(arch, lb::random_fcnn_weights(arch, 9), lb::FcnnBackend::kOpenCvCpu);
+  const lb::FcnnFeatures f = lb::fcnn_features(random_points(300, 6.4, 4), small_grid());
+  lb::FcnnRawOutput raw = net.forward(f);
+  const std::size_t plane = 64 * 64;
+  int empty_cell = -1;
+  for (int i = 0; i < 64 * 64 && empty_cell < 0; ++i)
+    if (f.cell_point_count[i] == 0) empty_cell = i;
+  ASSERT_GE(empty_cell, 0);
+  raw.data[lb::kChObjectness * plane + empty_cell] = std::nanf("");  // NaN stays NaN
+  lb::FcnnMaps all, some;
+  lb::decode_fcnn_output(raw, f, all, lb::FcnnDecodeCells::kAll);
+  lb::decode_fcnn_output(raw, f, some, lb::FcnnDecodeCells::kNonEmpty);
+  EXPECT_EQ(all.data.size(), some.data.size());
+  EXPECT_TRUE(std::isnan(some.data[lb::kChObjectness * plane + empty_cell]));
+  int differ = 0;
+  for (int ch = 0; ch < lb::kFcnnOutputChannels; ++ch)
+    for (std::size_t i = 0; i < plane; ++i) {
+      const float a = all.data[ch * plane + i], b = some.data[ch * plane + i];
+      const bool sigmoid_ch = ch >= lb::kChConfidence && ch < lb::kChClass + lb::kFcnnClasses;
+      if (sigmoid_ch && f.cell_point_count[i] == 0) {
+        EXPECT_EQ(b, 0.0f);
+        differ += a != b;
+      } else if (!(std::isnan(a) && std::isnan(b))) {
+        ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << ch << " " << i;
+      }
+    }
+  EXPECT_GT(differ, 0);  // the empty cells really were skipped
+  lb::Cluster2DConfig cfg;
+  cfg.objectness_thresh = 0.3;
+  cfg.min_points = 1;
+  const std::vector<lb::LidarPoint> pts = random_points(300, 6.4, 4);
+  const auto a = lb::cluster2d(all, f.point_cell, pts, 5.0, cfg);
+  const auto b = lb::cluster2d(some, f.point_cell, pts, 5.0, cfg);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_GT(a.size(), 0u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].cells, b[k].cells);
+    EXPECT_EQ(a[k].point_indices, b[k].point_indices);
+    EXPECT_EQ(a[k].score, b[k].score);
+    EXPECT_EQ(a[k].class_probs, b[k].class_probs);
+    EXPECT_EQ(a[k].yaw_rad, b[k].yaw_rad);
+  }
+  // Cluster2D reads empty cells only when it may take them as objects.
+  EXPECT_EQ(lb::fcnn_decode_cells(cfg), lb::FcnnDecodeCells::kNonEmpty);
+  cfg.use_all_grids = true;
+  EXPECT_EQ(lb::fcnn_decode_cells(cfg), lb::FcnnDecodeCells::kNonEmpty);
+  cfg.objectness_thresh = 0.0;
+  EXPECT_EQ(lb::fcnn_decode_cells(cfg), lb::FcnnDecodeCells::kAll);
+  // An empty frame: nothing decoded to a probability but the (zero) objectness.
+  const lb::FcnnFeatures none = lb::fcnn_features({}, small_grid());
+  lb::decode_fcnn_output(net.forward(none), none, some, lb::FcnnDecodeCells::kNonEmpty);
+  for (const int ch : {0, 3, 4, 5, 6, 7, 8})
+    EXPECT_EQ(
+        std::count(some.data.begin() + ch * plane, some.data.begin() + (ch + 1) * plane, 0.0f),
+        static_cast<long>(plane))
+        << ch;
 }
 
 TEST(FcnnModelFile, OnnxRoundTripMatchesInMemoryNet) {

@@ -123,16 +123,20 @@ const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
 TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
   REQUIRE_BIN();
   const std::string s = scenario("det", 2.0, "[geometric, " + kFcnn + "]", "pcd");
-  const char* threads[] = {"1", "1", "2"};
-  for (int i = 0; i < 3; ++i) {
+  // Threads 1, 1, 2 with the detectors side by side (the default), then serial.
+  const char* threads[] = {"1", "1", "2", "2"};
+  for (int i = 0; i < 4; ++i) {
     const fs::path out = kDir / ("det_" + std::to_string(i));
-    const Cli r = run_cli("run " + s + " --out " + out.string() + " --threads " + threads[i]);
+    const Cli r = run_cli("run " + s + " --out " + out.string() + " --threads " + threads[i] +
+                          (i == 3 ? " --serial-detectors" : ""));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(json_of(out / "run.json")["threads"], std::stoi(threads[i]));
+    EXPECT_EQ(json_of(out / "run.json")["parallel_detectors"], i != 3);
   }
   const int n = expect_same_outputs(kDir / "det_0", kDir / "det_1");
   EXPECT_GE(n, 20 + 8);  // 20 frames and the run's own files
   expect_same_outputs(kDir / "det_0", kDir / "det_2");
+  expect_same_outputs(kDir / "det_2", kDir / "det_3");      // side by side = one after the other
   EXPECT_FALSE(fs::exists(kDir / "det_0" / "checkpoint"));  // removed when complete
   // The wall-clock figures are in their own files, not in results.json or per_frame.csv.
   const fs::path d0 = kDir / "det_0";
@@ -144,22 +148,28 @@ TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
   EXPECT_NE(timings.find("\n0,geometric,total,"), std::string::npos);
   EXPECT_NE(timings.find("\n0,fcnn,total,"), std::string::npos);
   // run.json splits the run's wall time by stage (`lidarbench bench` prints it); the stages
-  // after setup are disjoint parts of wall_s.
-  const nlohmann::json info = json_of(d0 / "run.json");
-  const nlohmann::json& split = info["stage_wall_s"];
-  double parts_s = 0.0;
-  for (const char* stage : {"traffic", "lidar", "gnss", "evaluation", "writing"}) {
-    ASSERT_TRUE(split[stage].is_number()) << stage;
-    EXPECT_GE(split[stage].get<double>(), 0.0) << stage;
-    parts_s += split[stage].get<double>();
+  // after setup, `detection` (the run's thread in or waiting for the detectors) included, are
+  // disjoint parts of wall_s. Serial, `detection` is the detectors' sum.
+  for (const int i : {0, 3}) {
+    const nlohmann::json info = json_of(kDir / ("det_" + std::to_string(i)) / "run.json");
+    const nlohmann::json& split = info["stage_wall_s"];
+    double parts_s = 0.0;
+    for (const char* stage : {"traffic", "lidar", "gnss", "detection", "evaluation", "writing"}) {
+      ASSERT_TRUE(split[stage].is_number()) << stage;
+      EXPECT_GE(split[stage].get<double>(), 0.0) << stage;
+      parts_s += split[stage].get<double>();
+    }
+    EXPECT_GT(split["setup"].get<double>(), 0.0);
+    EXPECT_LE(parts_s, info["wall_s"].get<double>() + 1e-3);
+    ASSERT_EQ(split["detectors"].size(), 2u);
+    double detectors_s = 0.0;
+    for (const char* name : {"geometric", "fcnn"}) {
+      EXPECT_GT(split["detectors"][name].get<double>(), 0.0) << name;
+      detectors_s += split["detectors"][name].get<double>();
+    }
+    if (i == 3)
+      EXPECT_NEAR(split["detection"].get<double>(), detectors_s, 1e-3 + 1e-3 * detectors_s);
   }
-  EXPECT_GT(split["setup"].get<double>(), 0.0);
-  ASSERT_EQ(split["detectors"].size(), 2u);
-  for (const char* name : {"geometric", "fcnn"}) {
-    EXPECT_GT(split["detectors"][name].get<double>(), 0.0) << name;
-    parts_s += split["detectors"][name].get<double>();
-  }
-  EXPECT_LE(parts_s, info["wall_s"].get<double>() + 1e-3);
 }
 
 // Starts lidarbench in the background; the caller signals and reaps it.

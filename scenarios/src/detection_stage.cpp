@@ -65,7 +65,7 @@ bool detector_carries_state(const DetectorSpec& spec) {
 
 DetectionStage::DetectionStage(const ScenarioConfig& cfg, const Track& track,
                                const std::filesystem::path& run_dir, RestoredCheckpoint restored,
-                               std::size_t checkpoint_frames)
+                               std::size_t checkpoint_frames, bool parallel)
     : cfg_(cfg), dir_(run_dir), evaluator_(cfg.evaluation), restored_(std::move(restored)) {
   if (cfg.roi.kind == RoiConfig::Kind::kTrack)
     roi_.emplace(track, WorldConfig{}.kerb_width_m, cfg.roi.margin_m);
@@ -88,6 +88,15 @@ DetectionStage::DetectionStage(const ScenarioConfig& cfg, const Track& track,
   }
   if (checkpoint_frames > 0 && !detectors_.empty())
     checkpoint_ = std::make_unique<CheckpointWriter>(dir_, checkpoint_frames);
+  if (parallel && !detectors_.empty()) lanes_ = std::make_unique<DetectorLanes>(detectors_.size());
+}
+
+DetectionStage::~DetectionStage() {
+  // A stage left by an exception: let the lanes finish the frame they have before it goes.
+  if (lanes_) try {
+      lanes_->wait();
+    } catch (...) {
+    }
 }
 
 eval::DetectorFrame DetectionStage::run_detector(Entry& e, const LidarFrame& frame) {
@@ -141,27 +150,73 @@ void DetectionStage::record(Entry& e, const LidarFrame& frame, const eval::Detec
   timings_->stream() << frame.index << ',' << e.name << ",total," << d.frame_ms << '\n';
 }
 
-void DetectionStage::process(const LidarFrame& frame, const std::vector<ActorState>& actors,
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+void DetectionStage::detect(InFlight& f, std::size_t i) {
+  const auto t0 = Clock::now();
+  f.results[i] = restore_or_run(detectors_[i], f.frame);
+  f.wall_s[i] = seconds_since(t0);
+}
+
+void DetectionStage::process(LidarFrame frame, const std::vector<ActorState>& actors,
                              const std::string& phase,
                              const std::optional<Eigen::Vector2d>& rtk_target_xy) {
+  InFlight f;
   // 1. Exact ground truth at the sweep end.
   const FrameGroundTruth gt = compute_ground_truth(frame, actors, ego_id_);
   if (gt_csv_) gt_csv_->append(gt);
   // 2. The evaluation record: ground truth, phase and RTK reference ...
-  eval::EvalFrame ef;
-  ef.frame = frame.index;
-  ef.t_s = frame.t_end_s;
-  ef.phase = phase;
-  ef.rtk_target_xy = rtk_target_xy;
+  f.ef.frame = frame.index;
+  f.ef.t_s = frame.t_end_s;
+  f.ef.phase = phase;
+  f.ef.rtk_target_xy = rtk_target_xy;
   for (const ActorGroundTruth& a : gt.actors)
-    ef.gt.push_back({a.actor_id, a.cls, a.box_sensor, a.name == cfg_.target, a.n_points});
-  // 3. ... and every detector's obstacles.
-  FrameDetections done;
-  for (Entry& e : detectors_) {
-    const auto t0 = std::chrono::steady_clock::now();
-    eval::DetectorFrame d = restore_or_run(e, frame);
-    detector_wall_s_[e.name] +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    f.ef.gt.push_back({a.actor_id, a.cls, a.box_sensor, a.name == cfg_.target, a.n_points});
+  f.frame = std::move(frame);
+  f.results.resize(detectors_.size());
+  f.wall_s.assign(detectors_.size(), 0.0);
+  if (!lanes_) {
+    // 3. ... and every detector's obstacles, one after the other.
+    const Clock::time_point t0 = Clock::now();
+    for (std::size_t i = 0; i < detectors_.size(); ++i) detect(f, i);
+    detection_wall_s_ += seconds_since(t0);
+    complete(f);
+    return;
+  }
+  // 3. ... the previous frame's detections, then this frame's detectors started before the
+  // previous frame is evaluated, so that they run beside its evaluation and the next ticks.
+  const Clock::time_point t0 = Clock::now();
+  lanes_->wait();
+  detection_wall_s_ += seconds_since(t0);
+  std::optional<InFlight> previous = std::move(in_flight_);
+  in_flight_ = std::move(f);
+  InFlight* next = &*in_flight_;
+  lanes_->start([this, next](std::size_t i) { detect(*next, i); });
+  if (previous) complete(*previous);
+}
+
+void DetectionStage::drain() {
+  if (!lanes_ || !in_flight_) return;
+  const Clock::time_point t0 = Clock::now();
+  lanes_->wait();
+  detection_wall_s_ += seconds_since(t0);
+  InFlight f = std::move(*in_flight_);
+  in_flight_.reset();
+  complete(f);
+}
+
+void DetectionStage::complete(InFlight& f) {
+  const LidarFrame& frame = f.frame;
+  eval::EvalFrame& ef = f.ef;
+  for (std::size_t i = 0; i < detectors_.size(); ++i) {
+    Entry& e = detectors_[i];
+    eval::DetectorFrame& d = f.results[i];
+    detector_wall_s_[e.name] += f.wall_s[i];
     record(e, frame, d);
     d.track_ids = e.track_ids;
     ef.detections[e.name] = std::move(d);
@@ -181,6 +236,7 @@ void DetectionStage::set_static_objects(const std::vector<StaticObject>& objects
 }
 
 void DetectionStage::flush_checkpoint() {
+  drain();
   if (checkpoint_) checkpoint_->flush();
 }
 
@@ -206,6 +262,7 @@ void DetectionStage::maybe_snapshot(const LidarFrame& frame, const eval::EvalFra
 }
 
 void DetectionStage::finish(const std::string& config_text) {
+  drain();
   if (gt_csv_) gt_csv_->commit();
   if (static_gt_) static_gt_->commit();
   for (Entry& e : detectors_) e.jsonl->commit();

@@ -99,6 +99,7 @@ class Run {
                               {"version", "0.1.0"},
                               {"scenario_hash", hash},
                               {"threads", opt.threads},
+                              {"parallel_detectors", opt.parallel_detectors},
                               {"resumed", opt.resume}}),
         trajectories_(folder_.path("trajectories.csv"),
                       "t_s,vehicle,x_m,y_m,z_m,yaw_rad,speed_mps,lane,s_m"),
@@ -120,7 +121,7 @@ class Run {
     if (cfg.lidar_enabled) {
       lidar_ = std::make_unique<LidarStage>(cfg, track_, folder_.dir());
       detection_ = std::make_unique<DetectionStage>(cfg, track_, folder_.dir(), std::move(restored),
-                                                    opt.checkpoint_frames);
+                                                    opt.checkpoint_frames, opt.parallel_detectors);
       detection_->set_static_objects(lidar_->static_objects());
     }
   }
@@ -142,6 +143,7 @@ class Run {
       progress_.update(traffic_->time_s());
     }
     while (!pending_.empty()) evaluate_next();
+    if (detection_) timed(detect_and_evaluate_s_, [&] { detection_->drain(); });
     const Clock::time_point writing0 = Clock::now();
     if (detection_) detection_->flush_checkpoint();
     progress_.finish();
@@ -209,34 +211,39 @@ class Run {
   }
 
   void detect_and_evaluate() {
-    const LidarFrame& frame = pending_.front();
+    LidarFrame& frame = pending_.front();
     const std::vector<ActorState> actors = history_.at(frame.t_end_s);
     const std::string phase =
         ego_ == target_ ? "none" : to_string(classify_phase(track_, actors[ego_], actors[target_]));
     std::optional<Eigen::Vector2d> rtk;
     if (gnss_) rtk = gnss_->target_in_ego(frame.t_end_s);
-    detection_->process(frame, actors, phase, rtk);
+    detection_->process(std::move(frame), actors, phase, rtk);
     ++frames_;
     pending_.pop_front();
   }
 
   std::string config_text() const { return scenario_text(cfg_); }
 
-  // The split of the run's wall time; evaluation is the detection stage less its detectors.
+  // The split of the run's wall time; evaluation is the detection stage less the time this
+  // thread spent in (serial) or waiting for (parallel) the detectors.
   RunStageWall stage_wall(double setup_s, double writing_s) const {
     RunStageWall w = wall_;
     w.setup_s = setup_s;
     w.writing_s = writing_s;
     w.evaluation_s = detect_and_evaluate_s_;
-    if (detection_) w.detectors_s = detection_->detector_wall_s();
-    for (const auto& [name, t_s] : w.detectors_s) w.evaluation_s -= t_s;
+    if (detection_) {
+      w.detectors_s = detection_->detector_wall_s();
+      w.detection_s = detection_->detection_wall_s();
+      w.evaluation_s -= w.detection_s;
+    }
     return w;
   }
 
   static nlohmann::json stage_wall_json(const RunStageWall& w) {
-    return {{"setup", w.setup_s},    {"traffic", w.traffic_s},     {"lidar", w.lidar_s},
-            {"gnss", w.gnss_s},      {"detectors", w.detectors_s}, {"evaluation", w.evaluation_s},
-            {"writing", w.writing_s}};
+    return {{"setup", w.setup_s},           {"traffic", w.traffic_s},
+            {"lidar", w.lidar_s},           {"gnss", w.gnss_s},
+            {"detectors", w.detectors_s},   {"detection", w.detection_s},
+            {"evaluation", w.evaluation_s}, {"writing", w.writing_s}};
   }
 
   void record() {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <lb/detectors/fcnn_cluster.hpp>
 #include <stdexcept>
@@ -24,20 +25,40 @@ FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& featur
   return m;
 }
 
-void decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features, FcnnMaps& m) {
+FcnnDecodeCells fcnn_decode_cells(const Cluster2DConfig& config) {
+  return config.use_all_grids && config.objectness_thresh <= 0.0 ? FcnnDecodeCells::kAll
+                                                                 : FcnnDecodeCells::kNonEmpty;
+}
+
+void decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features, FcnnMaps& m,
+                        FcnnDecodeCells cells) {
   if (raw.rows != features.rows || raw.cols != features.cols ||
       raw.data.size() != static_cast<std::size_t>(kFcnnOutputChannels) * raw.rows * raw.cols)
     throw std::invalid_argument("fcnn: output and features differ in size");
   m.rows = raw.rows;
   m.cols = raw.cols;
-  m.data.assign(raw.data.begin(), raw.data.end());
   const std::size_t plane = static_cast<std::size_t>(m.rows) * m.cols;
+  m.data.resize(raw.data.size());
   const float* nonempty = features.data.data() + features.nonempty_channel() * plane;
-  float* obj = m.data.data() + kChObjectness * plane;
-  for (std::size_t i = 0; i < plane; ++i) obj[i] = sigmoid(obj[i]) * nonempty[i];
+  const float* in = raw.data.data();
+  float* out = m.data.data();
+  // Offsets, heading and height as they are.
+  for (const int ch : {kChOffsetRow, kChOffsetCol, kChHeadingCos, kChHeadingSin, kChHeight})
+    std::copy_n(in + ch * plane, plane, out + ch * plane);
+  // The objectness masked by the non-empty channel. Where the mask is 0 the product is +0 for
+  // any finite sigmoid, so only a NaN logit needs it computed.
+  const float* obj_in = in + kChObjectness * plane;
+  float* obj = out + kChObjectness * plane;
+  for (std::size_t i = 0; i < plane; ++i)
+    obj[i] = nonempty[i] != 0.0f || std::isnan(obj_in[i]) ? sigmoid(obj_in[i]) * nonempty[i] : 0.0f;
   for (int ch = kChConfidence; ch < kChClass + kFcnnClasses; ++ch) {
-    float* v = m.data.data() + ch * plane;
-    for (std::size_t i = 0; i < plane; ++i) v[i] = sigmoid(v[i]);
+    const float* v_in = in + ch * plane;
+    float* v = out + ch * plane;
+    if (cells == FcnnDecodeCells::kAll) {
+      for (std::size_t i = 0; i < plane; ++i) v[i] = sigmoid(v_in[i]);
+    } else {
+      for (std::size_t i = 0; i < plane; ++i) v[i] = nonempty[i] != 0.0f ? sigmoid(v_in[i]) : 0.0f;
+    }
   }
 }
 

@@ -22,6 +22,8 @@ FcnnDetector::FcnnDetector(const FcnnConfig& config)
 
 FcnnDetector::FcnnDetector(const FcnnConfig& config, FcnnNet net)
     : config_(config), net_(std::move(net)) {
+  // What ran, not what was asked for (`precision: auto` resolves once per machine).
+  config_.precision = resolve_fcnn_precision(config_.precision, config_.backend);
   validate(config_.grid);
   validate_mirror_passes(config_);
   set_fcnn_threads(config_.threads);
@@ -104,7 +106,7 @@ DetectionResult FcnnDetector::detect_points(const std::vector<LidarPoint>& point
     net_.forward(features, raw_);
   else
     raw_ = forward_mirror_averaged(net_, features, config_.mirror_passes);
-  decode_fcnn_output(raw_, features, maps_);
+  decode_fcnn_output(raw_, features, maps_, fcnn_decode_cells(config_.cluster));
   const FcnnMaps& maps = maps_;
   result.timings.push_back({"inference", ms_since(t0)});
   t0 = Clock::now();

@@ -44,11 +44,29 @@ const char* to_string(FcnnBackend b) {
   return "?";
 }
 
-const char* to_string(FcnnPrecision p) { return p == FcnnPrecision::kFp32 ? "fp32" : "bf16"; }
+const char* to_string(FcnnPrecision p) {
+  switch (p) {
+    case FcnnPrecision::kFp32:
+      return "fp32";
+    case FcnnPrecision::kBf16:
+      return "bf16";
+    case FcnnPrecision::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
+FcnnPrecision resolve_fcnn_precision(FcnnPrecision precision, FcnnBackend backend) {
+  if (precision != FcnnPrecision::kAuto) return precision;
+  return backend == FcnnBackend::kOneDnn && fcnn_precision_available(FcnnPrecision::kBf16)
+             ? FcnnPrecision::kBf16
+             : FcnnPrecision::kFp32;
+}
 
 FcnnNet FcnnNet::load(const std::string& model_path, const std::string& weights_path,
                       FcnnBackend backend, FcnnPrecision precision) {
   keep_frame_blocks_on_heap();
+  precision = resolve_fcnn_precision(precision, backend);
   if (backend != FcnnBackend::kOneDnn) {
     if (precision != FcnnPrecision::kFp32)
       throw RuntimeError("fcnn: precision '" + std::string(to_string(precision)) +
@@ -63,6 +81,7 @@ FcnnNet FcnnNet::build(const FcnnArchitecture& arch, const FcnnWeights& weights,
                        FcnnBackend backend, FcnnPrecision precision) {
   keep_frame_blocks_on_heap();
   check_weights(arch, weights);
+  precision = resolve_fcnn_precision(precision, backend);
   if (backend == FcnnBackend::kOneDnn) return FcnnNet(build_onednn_net(arch, weights, precision));
   if (precision != FcnnPrecision::kFp32)
     throw RuntimeError("fcnn: precision '" + std::string(to_string(precision)) +

@@ -315,7 +315,7 @@ void set_onednn_threads(int threads) {
 }
 
 bool fcnn_precision_available(FcnnPrecision precision) {
-  if (precision == FcnnPrecision::kFp32) return true;
+  if (precision != FcnnPrecision::kBf16) return true;  // fp32, or auto (falls back to fp32)
   const dnnl::cpu_isa isa = dnnl::get_effective_cpu_isa();
   return isa == dnnl::cpu_isa::avx512_core_bf16 || isa == dnnl::cpu_isa::avx512_core_amx;
 }

@@ -89,10 +89,12 @@ void parse_choices(FcnnConfig& c, const DetectorParams& p) {
       c.precision = FcnnPrecision::kFp32;
     else if (it->second == "bf16")
       c.precision = FcnnPrecision::kBf16;
+    else if (it->second == "auto")
+      c.precision = FcnnPrecision::kAuto;
     else
-      throw std::invalid_argument("precision: '" + it->second + "' is not fp32 or bf16");
+      throw std::invalid_argument("precision: '" + it->second + "' is not fp32, bf16 or auto");
   }
-  if (c.precision != FcnnPrecision::kFp32 && c.backend != FcnnBackend::kOneDnn)
+  if (c.precision == FcnnPrecision::kBf16 && c.backend != FcnnBackend::kOneDnn)
     throw std::invalid_argument("precision: '" + p.at("precision") + "' needs backend: onednn");
 }
 

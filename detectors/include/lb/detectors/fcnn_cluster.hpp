@@ -41,8 +41,21 @@ FcnnMaps make_fcnn_maps(int rows, int cols);
 
 // Applies the sigmoids (objectness, confidence, classes) and the non-empty mask.
 FcnnMaps decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features);
-// The same into `out`, whose storage is reused from frame to frame.
-void decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features, FcnnMaps& out);
+// Which cells decode_fcnn_output turns into probabilities.
+enum class FcnnDecodeCells : std::uint8_t {
+  kAll,       // every cell
+  kNonEmpty,  // the confidence and class sigmoids only in cells with points, 0 elsewhere (where
+              // the masked objectness is 0 anyway): all Cluster2D reads of them unless it may
+              // take empty cells as objects (fcnn_decode_cells); a 16-beam 672-cell grid is
+              // mostly empty cells, whose sigmoids were most of the decoding's time
+};
+// kNonEmpty unless Cluster2D can make an empty cell an object cell (use_all_grids with
+// objectness_thresh <= 0), where it reads their confidence and classes.
+FcnnDecodeCells fcnn_decode_cells(const Cluster2DConfig& config);
+// The same into `out`, whose storage is reused from frame to frame. Objectness, offsets,
+// heading and height are decoded in every cell whatever `cells` says.
+void decode_fcnn_output(const FcnnRawOutput& raw, const FcnnFeatures& features, FcnnMaps& out,
+                        FcnnDecodeCells cells = FcnnDecodeCells::kAll);
 
 // Test-time mirrors (mirror.cpp). The features of the grid mirrored along its rows (x -> -x)
 // and/or columns (y -> -y); only `data` is filled, which is all FcnnNet::forward reads.

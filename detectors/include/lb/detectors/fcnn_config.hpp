@@ -21,6 +21,8 @@ enum class FcnnBackend : std::uint8_t {
 enum class FcnnPrecision : std::uint8_t {
   kFp32,  // float throughout (default)
   kBf16,  // bfloat16 weights and activations, float accumulation (AVX512_BF16 CPUs)
+  kAuto,  // bf16 where the backend is oneDNN and the CPU has AVX512_BF16, else fp32: the same
+          // choice on every run of one machine (resolve_fcnn_precision)
 };
 
 // How an obstacle's box is fitted to its points.
@@ -72,6 +74,6 @@ struct FcnnConfig {
 
 const char* to_string(FcnnVariant v);
 const char* to_string(FcnnBackend b);    // "opencv", "cuda", "onednn"
-const char* to_string(FcnnPrecision p);  // "fp32", "bf16"
+const char* to_string(FcnnPrecision p);  // "fp32", "bf16", "auto"
 
 }  // namespace lb

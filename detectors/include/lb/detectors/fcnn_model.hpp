@@ -72,7 +72,14 @@ class FcnnNet {
 // oneDNN runs in (0 leaves the libraries' defaults, one thread per allowed core).
 void set_fcnn_threads(int threads);
 
-// Whether this build and CPU can run `precision` on the oneDNN backend (bf16: AVX512_BF16).
+// Whether this build and CPU can run `precision` on the oneDNN backend (bf16: AVX512_BF16, as
+// oneDNN's effective ISA says, so DNNL_MAX_CPU_ISA=AVX512_CORE turns it off; auto: always).
 bool fcnn_precision_available(FcnnPrecision precision);
+
+// The precision a net is built with: `precision` itself unless it is kAuto, which is kBf16 with
+// the oneDNN backend on a CPU where fcnn_precision_available(kBf16), else kFp32. A property of
+// the machine (and DNNL_MAX_CPU_ISA), so every run on one machine makes the same choice and
+// gives the same outputs; machines with and without AVX512_BF16 differ (docs/fcnn.md).
+FcnnPrecision resolve_fcnn_precision(FcnnPrecision precision, FcnnBackend backend);
 
 }  // namespace lb

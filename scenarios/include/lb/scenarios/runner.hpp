@@ -25,6 +25,10 @@ struct RunOptions {
   // the same scenario.
   bool resume = false;
   std::size_t checkpoint_frames = 20;  // frames per checkpoint chunk [count]; 0 = none
+  // Each detector on a thread of its own: a frame's detectors side by side, and beside the
+  // next ticks' traffic, LiDAR and the previous frame's evaluation; false: one after the other
+  // on the calling thread. Outputs do not depend on it (docs/performance.md).
+  bool parallel_detectors = true;
   // Called after every tick with the simulation time [s] (tests, soak sampling).
   std::function<void(double)> on_tick;
 };
@@ -36,9 +40,11 @@ struct RunStageWall {
   double traffic_s = 0.0;                     // SUMO steps, trajectories, phases, pose history
   double lidar_s = 0.0;                       // the LiDAR sweeps (ray casting, frame files)
   double gnss_s = 0.0;                        // the RTK receivers
-  std::map<std::string, double> detectors_s;  // each detector's detect() calls
-  double evaluation_s = 0.0;                  // ground truth, association, metrics per frame
-  double writing_s = 0.0;                     // results, report and bag after the last tick
+  std::map<std::string, double> detectors_s;  // each detector's detect() calls (side by side
+                                              // with parallel_detectors: they overlap)
+  double detection_s = 0.0;   // the run's thread in the detectors (serial) or waiting for them
+  double evaluation_s = 0.0;  // ground truth, association, metrics per frame
+  double writing_s = 0.0;     // results, report and bag after the last tick
 };
 
 struct RunSummary {

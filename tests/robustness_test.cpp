@@ -167,8 +167,9 @@ TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
       EXPECT_GT(split["detectors"][name].get<double>(), 0.0) << name;
       detectors_s += split["detectors"][name].get<double>();
     }
-    if (i == 3)
+    if (i == 3) {
       EXPECT_NEAR(split["detection"].get<double>(), detectors_s, 1e-3 + 1e-3 * detectors_s);
+    }
   }
 }
 

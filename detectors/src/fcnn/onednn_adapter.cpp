@@ -15,8 +15,9 @@
 // and 4 x out channels over (H + 1) x (W + 1) (phase (a, b) of output (m, n) sits at
 // (m + a, n + b)), then one strided reorder puts the phases in place: the pixel shuffle. It
 // writes straight into the second half of the next concat's buffer (the encoder map is reordered
-// into the first half), or into the caller's NCHW output for deconv0, so there is no concat
-// primitive and no separate output reorder.
+// into the first half), so there is no concat primitive. deconv0's shuffle into the caller's
+// NCHW output is a loop of this file's own (shuffle_into_nchw): four strided reorders there
+// wrote every cache line of the 22 MB output twice and were 7 % of a 672-cell frame.
 //
 // Debian's libdnnl 2.6 runs on OpenMP (dnnl_config.h: DNNL_CPU_RUNTIME_OMP): the thread count
 // is OpenMP's, set on the calling thread before each forward pass.
@@ -46,21 +47,19 @@ struct Step {
   std::unordered_map<int, memory> args;
 };
 
-// Everything one input size needs.
-struct Plan {
-  int channels = 0, rows = 0, cols = 0;
-  memory user_in;  // 1 x C x H x W f32 NCHW, pointed at the frame's features
-  // deconv0's pixel shuffle: four views of the caller's 12 x H x W output, at these offsets
-  // [bytes] from its start
-  std::vector<std::pair<memory, memory::dim>> user_out;
-  std::vector<memory> keep;  // weights the steps refer to
-  std::vector<Step> steps;
-};
-
 // A deconvolution before its pixel shuffle: (H + 1) x (W + 1) x 4 OC, NHWC (see the top).
 struct Phases {
   memory raw;
   int h = 0, w = 0, oc = 0;
+};
+
+// Everything one input size needs.
+struct Plan {
+  int channels = 0, rows = 0, cols = 0;
+  memory user_in;  // 1 x C x H x W f32 NCHW, pointed at the frame's features
+  Phases out;      // deconv0's phases (f32), shuffled into the caller's output after the steps
+  std::vector<memory> keep;  // weights the steps refer to
+  std::vector<Step> steps;
 };
 
 using Dims = memory::dims;
@@ -82,11 +81,27 @@ memory::desc nhwc_phase_view(const Phases& p, memory::dim pix, Dt dt, int a, int
   return memory::desc({1, p.oc, p.h, p.w}, dt, Dims{2 * p.h * row, 1, 2 * row, 2 * pix});
 }
 
-// The same in an NCHW OC x 2H x 2W map (the network's output).
-memory::desc nchw_phase_view(const Phases& p, Dt dt, int a, int b, memory::dim* offset) {
-  const memory::dim row = 2 * p.w, plane = 2 * p.h * row;
-  *offset = a * row + b;
-  return memory::desc({1, p.oc, p.h, p.w}, dt, Dims{p.oc * plane, plane, 2 * row, 2});
+// The pixel shuffle of the network's last deconvolution into an NCHW OC x 2H x 2W float map:
+// out(c, 2m + a, 2n + b) = phases(m + a, n + b, (2a + b) OC + c), exact copies, one pass over
+// the output (rows split over OpenMP's team, which does not change a value).
+void shuffle_into_nchw(const Phases& p, float* out) {
+  const float* raw = static_cast<const float*>(p.raw.get_data_handle());
+  const std::ptrdiff_t pix = 4 * p.oc, row = static_cast<std::ptrdiff_t>(p.w + 1) * pix;
+  const std::ptrdiff_t out_w = 2 * p.w, out_h = 2 * p.h, plane = out_w * out_h;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t y = 0; y < out_h; ++y) {
+    const std::ptrdiff_t a = y % 2;
+    const float* src = raw + (y / 2 + a) * row + 2 * a * p.oc;  // phase (a, 0) at column 0
+    for (int c = 0; c < p.oc; ++c) {
+      float* dst = out + c * plane + y * out_w;
+      const float* s0 = src + c;               // (a, 0): cell (m + a, n)
+      const float* s1 = src + pix + p.oc + c;  // (a, 1): cell (m + a, n + 1)
+      for (int n = 0; n < p.w; ++n) {
+        dst[2 * n] = s0[n * pix];
+        dst[2 * n + 1] = s1[n * pix];
+      }
+    }
+  }
 }
 
 memory::desc nhwc(int c, int h, int w, Dt dt) { return {{1, c, h, w}, dt, Tag::nhwc}; }
@@ -136,8 +151,7 @@ class OneDnnNet final : public FcnnNet::Impl {
               Dt dst_dt, Plan& plan);
   void reorder(const memory& src, const memory& dst, Plan& plan);
   using ViewFn = std::function<memory::desc(int a, int b, memory::dim* offset)>;
-  std::vector<std::pair<memory, memory::dim>> shuffle(const Phases& p, Dt dt, char* base,
-                                                      const ViewFn& view, Plan& plan);
+  void shuffle(const Phases& p, Dt dt, char* base, const ViewFn& view, Plan& plan);
   memory concat(const memory& enc, const Phases& p, Plan& plan);
   memory put_weights(const memory::desc& user, const memory::desc& want, const float* data);
 
@@ -204,24 +218,18 @@ memory OneDnnNet::conv(const FcnnLayer& l, const memory& src_in, int kernel, int
 }
 
 // The four reorders that put a deconvolution's phases in place: phase (a, b) into
-// `view(a, b, &offset)` at `base` + offset elements (base == nullptr: views without storage yet,
-// the caller's output). Returns the destination views with their offsets [bytes].
-std::vector<std::pair<memory, memory::dim>> OneDnnNet::shuffle(const Phases& p, Dt dt, char* base,
-                                                               const ViewFn& view, Plan& plan) {
+// `view(a, b, &offset)` at `base` + offset elements.
+void OneDnnNet::shuffle(const Phases& p, Dt dt, char* base, const ViewFn& view, Plan& plan) {
   const auto esize = static_cast<memory::dim>(memory::data_type_size(dt));
   char* raw = static_cast<char*>(p.raw.get_data_handle());
-  std::vector<std::pair<memory, memory::dim>> views;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       memory::dim from = 0, to = 0;
       const memory::desc src = phase_view(p, dt, a, b, &from);
-      const memory::desc dst_md = view(a, b, &to);
-      memory dst = base ? memory(dst_md, engine_, base + to * esize)
-                        : memory(dst_md, engine_, DNNL_MEMORY_NONE);
-      reorder(memory(src, engine_, raw + from * esize), dst, plan);
-      views.emplace_back(dst, to * esize);
+      const memory::desc dst = view(a, b, &to);  // sets `to` before it is used below
+      reorder(memory(src, engine_, raw + from * esize), memory(dst, engine_, base + to * esize),
+              plan);
     }
-  return views;
 }
 
 // concat(encoder map, deconvolution) as one NHWC buffer, each written into its half.
@@ -257,17 +265,12 @@ Plan OneDnnNet::make_plan(int channels, int rows, int cols) {
       p.w = static_cast<int>(src.get_desc().dims()[3]);
       p.oc = l.out_channels;
       p.raw = conv(l, src, 2, 1, 1, 4 * l.out_channels, last ? Dt::f32 : dt_, plan);
-      if (last)
-        plan.user_out = shuffle(
-            p, Dt::f32, nullptr,
-            [&](int a, int b, memory::dim* off) { return nchw_phase_view(p, Dt::f32, a, b, off); },
-            plan);
+      if (last) plan.out = p;
     } else {
       maps[l.name] = concat(maps.at(l.inputs[0]), phases.at(l.inputs[1]), plan);
     }
   }
-  if (plan.user_out.empty())
-    throw RuntimeError("fcnn: oneDNN backend: the output is not a deconvolution");
+  if (!plan.out.raw) throw RuntimeError("fcnn: oneDNN backend: the output is not a deconvolution");
   stream_.wait();  // the weight reorders
   return plan;
 }
@@ -285,10 +288,9 @@ void OneDnnNet::forward(const FcnnFeatures& f, FcnnRawOutput& out) {
     if (!plan_ || plan_->channels != f.channels || plan_->rows != f.rows || plan_->cols != f.cols)
       plan_ = make_plan(f.channels, f.rows, f.cols);
     plan_->user_in.set_data_handle(const_cast<float*>(f.data.data()));  // only read
-    for (auto& [view, offset] : plan_->user_out)
-      view.set_data_handle(reinterpret_cast<char*>(out.data.data()) + offset);
     for (Step& s : plan_->steps) s.prim.execute(stream_, s.args);
     stream_.wait();
+    shuffle_into_nchw(plan_->out, out.data.data());
   } catch (const dnnl::error& e) {
     plan_.reset();
     throw RuntimeError(std::string("fcnn: oneDNN inference failed: ") + e.what());

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/detectors/fcnn_model.hpp>
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <nlohmann/json.hpp>
@@ -132,6 +133,7 @@ TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(json_of(out / "run.json")["threads"], std::stoi(threads[i]));
     EXPECT_EQ(json_of(out / "run.json")["parallel_detectors"], i != 3);
+    EXPECT_EQ(json_of(out / "run.json")["fcnn_precision"], nlohmann::json({{"fcnn", "fp32"}}));
   }
   const int n = expect_same_outputs(kDir / "det_0", kDir / "det_1");
   EXPECT_GE(n, 20 + 8);  // 20 frames and the run's own files
@@ -171,6 +173,25 @@ TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
       EXPECT_NEAR(split["detection"].get<double>(), detectors_s, 1e-3 + 1e-3 * detectors_s);
     }
   }
+}
+
+// `precision: auto` resolves once per machine (bf16 with AVX512_BF16, else fp32): run.json says
+// which, and two runs of one seed on this machine give the same outputs byte for byte.
+TEST(Determinism, AutoPrecisionRunsAreReproducible) {
+  REQUIRE_BIN();
+  const std::string fcnn = "{name: fcnn, params: {model: " + std::string(LB_SOURCE_DIR) +
+                           "/models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40, "
+                           "precision: auto}}";
+  const std::string s = scenario("auto", 1.0, "[" + fcnn + "]");
+  for (const char* name : {"auto_0", "auto_1"}) {
+    const Cli r = run_cli("run " + s + " --out " + (kDir / name).string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string resolved =
+      lb::to_string(lb::resolve_fcnn_precision(lb::FcnnPrecision::kAuto, lb::FcnnBackend::kOneDnn));
+  EXPECT_EQ(json_of(kDir / "auto_0" / "run.json")["fcnn_precision"],
+            nlohmann::json({{"fcnn", resolved}}));
+  EXPECT_GE(expect_same_outputs(kDir / "auto_0", kDir / "auto_1"), 8);
 }
 
 // Starts lidarbench in the background; the caller signals and reaps it.

@@ -231,6 +231,14 @@ void DetectionStage::complete(InFlight& f) {
   for (const eval::FrameRow& r : evaluator_.take_rows()) per_frame_->append(r);
 }
 
+std::map<std::string, std::string> DetectionStage::fcnn_precisions() const {
+  std::map<std::string, std::string> out;
+  for (const Entry& e : detectors_)
+    if (const auto* f = dynamic_cast<const FcnnDetector*>(e.detector.get()))
+      out[e.name] = to_string(f->config().precision);
+  return out;
+}
+
 void DetectionStage::set_static_objects(const std::vector<StaticObject>& objects) {
   static_gt_ = std::make_unique<StaticGtWriter>(objects, dir_, cfg_.outputs.gt);
 }

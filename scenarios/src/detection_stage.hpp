@@ -66,6 +66,9 @@ class DetectionStage {
   // The calling thread's wall time in the detectors [s]: their detect() calls (serial) or its
   // waits for the lanes (parallel); the rest of its time in the stage is the evaluation.
   double detection_wall_s() const { return detection_wall_s_; }
+  // The precision each built-in FCNN detector runs at ("fp32", "bf16"): what `precision: auto`
+  // resolved to on this machine (run.json "fcnn_precision").
+  std::map<std::string, std::string> fcnn_precisions() const;
 
  private:
   struct Entry {

@@ -175,6 +175,8 @@ class Run {
                          {"failed_detector_frames", detection_ ? detection_->failed_frames() : 0},
                          {"wall_s", s.wall_s},
                          {"stage_wall_s", stage_wall_json(s.stage_wall)},
+                         {"fcnn_precision", detection_ ? detection_->fcnn_precisions()
+                                                       : std::map<std::string, std::string>{}},
                          {"interrupted", interrupted},
                          {"resumed_frames", s.resumed_frames}});
     if (!interrupted) {

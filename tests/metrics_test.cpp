@@ -8,6 +8,7 @@
 #include <lb/eval/metrics_accum.hpp>
 #include <lb/eval/metrics_stats.hpp>
 #include <lb/eval/results.hpp>
+#include <random>
 
 using lb::eval::EvalFrame;
 using lb::eval::Evaluator;
@@ -538,6 +539,45 @@ TEST(Metrics, FalsePositivesInsideTheRoiListTheStaticObjectNearThem) {
   empty.add(g);
   EXPECT_TRUE(
       empty.metrics().detectors.at("geometric").exact.roi->false_positives_near_static.empty());
+}
+
+// associate_frame's nearest static object (it skips objects too far to be nearer) against the
+// plain search over every object with footprint_distance_m, on seeded random scenes: the same
+// object (by address) and gate decisions for every obstacle, ties and empty inputs included.
+TEST(Metrics, NearestStaticSearchMatchesTheFullSearch) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> xy(-30.0, 30.0), size(0.2, 12.0), yaw(-M_PI, M_PI);
+  lb::eval::MetricsConfig c;
+  int near = 0, none = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    std::vector<lb::eval::StaticGt> statics(scene == 0 ? 0 : 1 + scene * 7);
+    for (std::size_t k = 0; k < statics.size(); ++k) {
+      statics[k].cls = "c" + std::to_string(k % 5);
+      statics[k].box_sensor = box(xy(rng), xy(rng), yaw(rng), size(rng), size(rng));
+    }
+    if (statics.size() > 2) statics[2].box_sensor = statics[1].box_sensor;  // a tie
+    std::vector<lb::Obstacle> obs(scene == 1 ? 0 : 30);
+    for (lb::Obstacle& o : obs) o = obstacle(xy(rng), xy(rng));
+    const auto a = lb::eval::detail::associate_frame({}, obs, statics, c);
+    ASSERT_EQ(a.static_cls.size(), obs.size());
+    const double gate_m = std::max(c.static_gate_m, c.fp_near_static_m);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const std::string* cls = nullptr;
+      double best = gate_m;
+      for (const lb::eval::StaticGt& g : statics) {
+        const double d =
+            lb::eval::detail::footprint_distance_m(g.box_sensor, obs[i].centre.head<2>());
+        if (d <= best && (!cls || d < best)) best = d, cls = &g.cls;
+      }
+      EXPECT_EQ(a.static_cls[i], cls && best <= c.static_gate_m ? cls : nullptr)
+          << scene << " " << i;
+      EXPECT_EQ(a.near_cls[i], cls && best <= c.fp_near_static_m ? cls : nullptr)
+          << scene << " " << i;
+      (cls ? near : none) += 1;
+    }
+  }
+  EXPECT_GT(near, 100);  // both cases are exercised
+  EXPECT_GT(none, 100);
 }
 
 TEST(Metrics, FootprintDistance) {

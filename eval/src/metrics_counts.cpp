@@ -6,12 +6,37 @@
 
 namespace lb::eval::detail {
 
-double footprint_distance_m(const Box3& b, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d d = p - b.centre.head<2>();
-  const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
-  const double lx = std::abs(c * d.x() + s * d.y()) - 0.5 * b.length_m;
-  const double ly = std::abs(-s * d.x() + c * d.y()) - 0.5 * b.width_m;
+namespace {
+
+// A static object's footprint with its rotation computed once (footprint_distance_m computes
+// the same values per call), and the radius of its corners around the centre [m].
+struct Footprint {
+  Eigen::Vector2d centre;
+  double c = 1.0, s = 0.0, half_l = 0.0, half_w = 0.0, radius_m = 0.0;
+};
+
+Footprint footprint(const Box3& b) {
+  Footprint f;
+  f.centre = b.centre.head<2>();
+  f.c = std::cos(b.yaw_rad);
+  f.s = std::sin(b.yaw_rad);
+  f.half_l = 0.5 * b.length_m;
+  f.half_w = 0.5 * b.width_m;
+  f.radius_m = std::hypot(f.half_l, f.half_w);
+  return f;
+}
+
+double distance_m(const Footprint& f, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = p - f.centre;
+  const double lx = std::abs(f.c * d.x() + f.s * d.y()) - f.half_l;
+  const double ly = std::abs(-f.s * d.x() + f.c * d.y()) - f.half_w;
   return std::hypot(std::max(lx, 0.0), std::max(ly, 0.0));
+}
+
+}  // namespace
+
+double footprint_distance_m(const Box3& b, const Eigen::Vector2d& p) {
+  return distance_m(footprint(b), p);
 }
 
 // The nearest visible static object within `gate_m` of each obstacle's centre (many obstacles
@@ -21,16 +46,27 @@ struct NearestStatic {
   double distance_m = 0.0;
 };
 
+// An object whose centre is farther than its corner radius plus the best distance so far (with
+// 1 mm to spare for rounding) cannot be nearer: its footprint distance is at least the centre
+// distance less that radius. Skipping it changes no result; the park world has thousands of
+// static objects and a 672-cell FCNN frame a hundred obstacles.
 std::vector<NearestStatic> nearest_statics(const std::vector<Obstacle>& obs,
                                            const std::vector<StaticGt>& statics, double gate_m) {
+  std::vector<Footprint> prints;
+  prints.reserve(statics.size());
+  for (const StaticGt& g : statics) prints.push_back(footprint(g.box_sensor));
+  constexpr double kSpare_m = 1e-3;
   std::vector<NearestStatic> out(obs.size());
   for (std::size_t i = 0; i < obs.size(); ++i) {
+    const Eigen::Vector2d p = obs[i].centre.head<2>();
     double best = gate_m;
-    for (const StaticGt& g : statics) {
-      const double d = footprint_distance_m(g.box_sensor, obs[i].centre.head<2>());
+    for (std::size_t k = 0; k < statics.size(); ++k) {
+      const double reach = best + prints[k].radius_m + kSpare_m;
+      if ((p - prints[k].centre).squaredNorm() > reach * reach) continue;
+      const double d = distance_m(prints[k], p);
       if (d <= best && (!out[i].cls || d < best)) {
         best = d;
-        out[i] = {&g.cls, d};
+        out[i] = {&statics[k].cls, d};
       }
     }
   }

@@ -332,6 +332,29 @@ TEST(FcnnDetector, ApolloEntryHasTheModelCardsDefaults) {
   }
 }
 
+// fcnn_apollo16: fcnn_apollo's input configuration with its own model and its own val-chosen
+// thresholds (docs/models.md, "fcnn_apollo16"); given params win.
+TEST(FcnnDetector, Apollo16EntryHasItsModelCardsDefaults) {
+  ASSERT_TRUE(lb::detector_registry().has("fcnn_apollo16"));
+  const lb::DetectorParams p =
+      lb::fcnn_apollo16_params({{"model", "b.onnx"}, {"objectness_thresh", "0.6"}});
+  EXPECT_EQ(p.at("model"), "b.onnx");
+  EXPECT_EQ(p.at("objectness_thresh"), "0.6");
+  const lb::FcnnConfig c = lb::parse_fcnn_params(lb::fcnn_apollo16_params({{"model", "b.onnx"}}));
+  EXPECT_EQ(c.grid.cells, 672);
+  EXPECT_DOUBLE_EQ(c.grid.range_m, 70.0);
+  EXPECT_EQ(c.grid.channels, 6);
+  EXPECT_EQ(c.variant, lb::FcnnVariant::kCompact);
+  EXPECT_EQ(c.box, lb::FcnnBoxMode::kAmodal);
+  EXPECT_DOUBLE_EQ(c.cluster.objectness_thresh, 0.5);  // chosen on its val (docs/models.md)
+  EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.1);
+  EXPECT_EQ(c.cluster.min_points, 3);
+  const fs::path shipped = fs::path(LB_SOURCE_DIR) / "models/fcnn_apollo16.onnx";
+  ASSERT_TRUE(fs::exists(shipped)) << shipped;
+  const auto det = lb::detector_registry().create("fcnn_apollo16", {{"model", shipped.string()}});
+  EXPECT_EQ(det->name(), "fcnn_apollo16");
+}
+
 TEST(FcnnDetector, RunsFromAModelFileWithStageTimings) {
   const fs::path dir = temp_dir("detector");
   const lb::FcnnArchitecture arch = lb::fcnn_architecture(lb::FcnnVariant::kCompact, 6);

@@ -94,36 +94,39 @@ INSTANTIATE_TEST_SUITE_P(
 // held-out sets (the 64-beam one and the same scenes at 16 beams; a split's first frames do not
 // depend on its frame count), scored as the card says; the card gives these subsets' counts.
 struct ApolloCard {
-  std::string set;     // datasets/fcnn_apollo_<set>.yaml
-  int true_positives;  // centre within 1 m
-  int vehicles;        // labelled vehicles with a point in those frames
+  std::string detector;  // the registered entry, whose model is models/<detector>.onnx
+  std::string set;       // datasets/fcnn_apollo_<set>.yaml
+  int true_positives;    // centre within 1 m
+  int vehicles;          // labelled vehicles with a point in those frames
 };
 constexpr int kApolloFrames = 10;
-void PrintTo(const ApolloCard& c, std::ostream* os) { *os << c.set; }
+void PrintTo(const ApolloCard& c, std::ostream* os) { *os << c.detector << " " << c.set; }
 
 class ShippedApollo : public ::testing::TestWithParam<ApolloCard> {};
 
 TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
   const ApolloCard& card = GetParam();
-  const fs::path model = fs::path(kSrc) / "models" / "fcnn_apollo.onnx";
+  const fs::path model = fs::path(kSrc) / "models" / (card.detector + ".onnx");
   ASSERT_TRUE(fs::exists(model)) << model;
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
   if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
-  const fs::path dir = kDir / ("apollo_" + card.set), data = dir / "eval", out = dir / "detect";
+  const fs::path dir = kDir / (card.detector + "_" + card.set), data = dir / "eval",
+                 out = dir / "detect";
   fs::remove_all(dir);
   lb::DatasetConfig c =
       lb::load_dataset_config(kSrc + "/datasets/fcnn_apollo_" + card.set + ".yaml");
   c.splits.at(0).scenes = kApolloFrames;
   lb::generate_dataset(c, data, false);
-  // The registered fcnn_apollo entry: its defaults are the card's configuration.
+  // The registered entry: its defaults are the card's configuration.
   const std::string cmd = bin + " detect " + (data / "training" / "velodyne").string() + " --out " +
-                          out.string() + " --detector fcnn_apollo --param model=" + model.string() +
-                          " --labels " + (data / "training" / "label_2").string() + " --calib " +
+                          out.string() + " --detector " + card.detector +
+                          " --param model=" + model.string() + " --labels " +
+                          (data / "training" / "label_2").string() + " --calib " +
                           (data / "training" / "calib").string() + " --camera-fov 0 > " +
                           (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << lb_test::slurp(dir / "log.txt");
   const nlohmann::json r = nlohmann::json::parse(lb_test::slurp(out / "results.json"));
-  const nlohmann::json& pr = r["detectors"]["fcnn_apollo"]["exact"]["pr"]["centre_1m"];
+  const nlohmann::json& pr = r["detectors"][card.detector]["exact"]["pr"]["centre_1m"];
   const int tp = pr["tp"], fn = pr["fn"];
   EXPECT_EQ(tp + fn, card.vehicles) << "the held-out set changed";
   EXPECT_NEAR(tp, card.true_positives, 1) << "docs/models.md states " << card.true_positives;
@@ -131,12 +134,17 @@ TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Card, ShippedApollo,
-                         // In the park world of issue 25 (32 at 16 beams before it).
-                         ::testing::Values(ApolloCard{"eval", 29, 48},
-                                           ApolloCard{"eval16", 34, 47}),
+                         // In the park world of issue 25 (fcnn_apollo: 32 at 16 beams before it).
+                         // fcnn_apollo16 (docs/models.md, "fcnn_apollo16"): the same subsets.
+                         ::testing::Values(ApolloCard{"fcnn_apollo", "eval", 29, 48},
+                                           ApolloCard{"fcnn_apollo", "eval16", 34, 47},
+                                           ApolloCard{"fcnn_apollo16", "eval", 20, 48},
+                                           ApolloCard{"fcnn_apollo16", "eval16", 14, 47}),
                          [](const ::testing::TestParamInfo<ApolloCard>& i) {
-                           return i.param.set == "eval" ? std::string("beams64")
-                                                        : std::string("beams16");
+                           return (i.param.detector == "fcnn_apollo" ? std::string("")
+                                                                     : std::string("apollo16_")) +
+                                  (i.param.set == "eval" ? std::string("beams64")
+                                                         : std::string("beams16"));
                          });
 
 }  // namespace

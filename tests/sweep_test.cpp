@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +169,33 @@ TEST(Study, RelativePathsBecomeAbsolute) {
   EXPECT_EQ(doc["detectors"][2]["params"]["model"].as<std::string>(),
             kSrc + "/models/fcnn_compact.onnx");
   EXPECT_EQ(doc["detectors"][0].as<std::string>(), "geometric");
+}
+
+// studies/training_domain.yaml (docs/paper.md): the 64- and the 16-beam-trained FCNNs, both on
+// every point (paired on the same frames), at 16, 32 and 64 beams, in one window holding
+// staggered and in-line following.
+TEST(Study, TrainingDomainPairsTheModelsOnEachSensor) {
+  const lb::Study s = lb::load_study_file(kSrc + "/studies/training_domain.yaml");
+  ASSERT_EQ(s.axes.size(), 1u);
+  EXPECT_EQ(s.axes[0].path, "sensors.lidar.model");
+  EXPECT_EQ(s.axes[0].values, (std::vector<std::string>{"vlp16", "hdl32e", "hdl64e"}));
+  for (std::size_t i = 0; i < s.point_count(); ++i) {
+    const fs::path file = temp_dir("domain") / "scenario.yaml";
+    std::ofstream(file) << lb::study_point_scenario(s, i);
+    const lb::ScenarioConfig cfg = lb::load_scenario_file(file.string());
+    EXPECT_EQ(cfg.lidar.spec.name, s.axes[0].values[i]);
+    ASSERT_EQ(cfg.detectors.size(), 2u);
+    EXPECT_EQ(cfg.detectors[0].name, "fcnn_apollo");  // the 64-beam recipe, retrained
+    EXPECT_EQ(cfg.detectors[0].params.at("model"), kSrc + "/models/fcnn_apollo_park.onnx");
+    EXPECT_EQ(cfg.detectors[1].name, "fcnn_apollo16");
+    EXPECT_EQ(cfg.detectors[1].params.count("model"), 0u);  // its card's default model
+    EXPECT_EQ(cfg.duration_s, 30.0);
+  }
+  const auto has = [&](const std::string& m) {
+    return std::find(s.metrics.begin(), s.metrics.end(), m) != s.metrics.end();
+  };
+  EXPECT_TRUE(has("exact.by_phase.following.availability_centre_1m"));
+  EXPECT_TRUE(has("exact.by_phase.offset_following.availability_centre_1m"));
 }
 
 TEST(Sweep, SelectsPointsAndShards) {

@@ -10,6 +10,7 @@ void register_builtin_detectors(DetectorRegistry& registry) {
   registry.add("geometric_lshape", make_geometric_lshape_detector);
   registry.add("fcnn", make_fcnn_detector);
   registry.add("fcnn_apollo", make_fcnn_apollo_detector);
+  registry.add("fcnn_apollo16", make_fcnn_apollo16_detector);
 }
 
 }  // namespace lb

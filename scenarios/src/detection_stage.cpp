@@ -55,7 +55,8 @@ nlohmann::json obstacle_json(std::uint64_t frame, double t_s, const Obstacle& o)
 
 bool detector_carries_state(const DetectorSpec& spec) {
   if (!spec.plugin.empty()) return true;
-  if (spec.name == "fcnn" || spec.name == "fcnn_apollo") return false;
+  if (spec.name == "fcnn" || spec.name == "fcnn_apollo" || spec.name == "fcnn_apollo16")
+    return false;
   if (spec.name == "geometric" || spec.name == "geometric_lshape") {
     const auto it = spec.params.find("tracking");
     return it == spec.params.end() || it->second != "false";

@@ -129,4 +129,10 @@ std::unique_ptr<Detector> make_fcnn_apollo_detector(const DetectorParams& params
   return std::make_unique<FcnnDetector>(c);
 }
 
+std::unique_ptr<Detector> make_fcnn_apollo16_detector(const DetectorParams& params) {
+  FcnnConfig c = parse_fcnn_params(fcnn_apollo16_params(params));
+  c.name = "fcnn_apollo16";
+  return std::make_unique<FcnnDetector>(c);
+}
+
 }  // namespace lb

@@ -160,18 +160,34 @@ FcnnConfig parse_fcnn_params(const DetectorParams& p) {
   return c;
 }
 
-DetectorParams fcnn_apollo_params(DetectorParams p) {
-  // The model card's configuration (docs/models.md, "fcnn_apollo"): the Apollo velodyne64
-  // cnnseg input the paper names (672 x 672 cells over +-70 m, 6 channels) and the
-  // post-processing chosen on the model's val split. Given params win.
-  static const std::pair<const char*, const char*> kDefaults[] = {
+namespace {
+
+// The Apollo velodyne64 cnnseg input the paper names (672 x 672 cells over +-70 m, 6 channels),
+// the amodal box and a model card's val-chosen thresholds, added where `p` lacks them; given
+// params win.
+DetectorParams apollo_card_params(DetectorParams p, const char* model, const char* objectness,
+                                  const char* confidence) {
+  const std::pair<const char*, const char*> defaults[] = {
       {"variant", "compact"}, {"grid", "672"},
       {"range_m", "70"},      {"channels", "6"},
-      {"box", "amodal"},      {"objectness_thresh", "0.9"},
-      {"min_points", "3"},    {"confidence_thresh", "0.1"}};
-  for (const auto& [key, value] : kDefaults) p.emplace(key, value);
-  if (p["model"].empty()) p["model"] = default_model_file("models/fcnn_apollo.onnx");
+      {"box", "amodal"},      {"objectness_thresh", objectness},
+      {"min_points", "3"},    {"confidence_thresh", confidence}};
+  for (const auto& [key, value] : defaults) p.emplace(key, value);
+  if (p["model"].empty()) p["model"] = default_model_file(model);
   return p;
+}
+
+}  // namespace
+
+DetectorParams fcnn_apollo_params(DetectorParams p) {
+  // The model card's configuration (docs/models.md, "fcnn_apollo").
+  return apollo_card_params(std::move(p), "models/fcnn_apollo.onnx", "0.9", "0.1");
+}
+
+DetectorParams fcnn_apollo16_params(DetectorParams p) {
+  // The model card's configuration (docs/models.md, "fcnn_apollo16"): fcnn_apollo's recipe on
+  // 16-beam frames, its thresholds chosen on its own (16-beam) val split.
+  return apollo_card_params(std::move(p), "models/fcnn_apollo16.onnx", "0.5", "0.1");
 }
 
 }  // namespace lb

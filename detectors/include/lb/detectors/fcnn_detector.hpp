@@ -65,4 +65,11 @@ DetectorParams fcnn_apollo_params(DetectorParams params);
 // The registry factory of "fcnn_apollo": an FcnnDetector of fcnn_apollo_params(params), named so.
 std::unique_ptr<Detector> make_fcnn_apollo_detector(const DetectorParams& params);
 
+// The "fcnn_apollo16" detector's params (docs/models.md, "fcnn_apollo16"): fcnn_apollo's input
+// configuration with model models/fcnn_apollo16.onnx (its 16-beam counterpart, the
+// training-domain study of docs/paper.md) and the thresholds chosen on that model's val split.
+DetectorParams fcnn_apollo16_params(DetectorParams params);
+// The registry factory of "fcnn_apollo16": an FcnnDetector of fcnn_apollo16_params(params).
+std::unique_ptr<Detector> make_fcnn_apollo16_detector(const DetectorParams& params);
+
 }  // namespace lb

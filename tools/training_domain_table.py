@@ -5,10 +5,14 @@ availability_centre_1m in line (phase `following`) and laterally offset (`offset
 the box length and x offset by phase; then per sensor the measured reasons from each point's
 gt.csv and per_frame.csv: the returns on the van and the faces in view, by phase.
 
-  training_domain_table.py out/sweeps/training_domain
+  training_domain_table.py out/sweeps/training_domain [PLOT.png]
+
+With PLOT.png, also the figure of docs/paper.md (gnuplot): availability_centre_1m against the
+sensor, a line per model and phase.
 """
 import csv
 import os
+import subprocess
 import sys
 from collections import defaultdict
 
@@ -55,7 +59,7 @@ def main(sweep):
                 continue
             ph = phase[r["frame"]]
             pts[ph].append(int(r["n_points"]))
-            faces[ph][r["visible_faces"] or "none"] += 1
+            faces[ph][(r["visible_faces"] or "none").replace("|", "+")] += 1
         top = lambda ph: max(faces[ph].items(), key=lambda kv: kv[1]) if faces[ph] else ("", 0)
         print("| %s | %s | %s | %s |" % (
             s, " / ".join(str(len(pts[ph])) for ph in PHASES),
@@ -64,7 +68,38 @@ def main(sweep):
                        for ph in PHASES)))
 
 
+def plot(sweep, png):
+    rows = list(csv.DictReader(open(os.path.join(sweep, "sweep.csv"))))
+    sensors = list(dict.fromkeys(r["sensors.lidar.model"] for r in rows))
+    by = {(r["sensors.lidar.model"], r["detector"]): r for r in rows}
+    data, plots = [], []
+    for d in ORDER:
+        for ph, label, dash in (("following", "in line", 1), ("offset_following", "offset", 2)):
+            key = "exact.by_phase.%s.availability_centre_1m" % ph
+            data.append("\n".join("%d %s" % (i, by[(s, d)][key] or "NaN")
+                                   for i, s in enumerate(sensors) if (s, d) in by) + "\ne")
+            plots.append("'-' using 1:2 with linespoints lw 2 dt %d lc %d title '%s, %s'" % (
+                dash, 1 + ORDER.index(d), "trained on " + NAMES[d].split(" (")[0], label))
+    tics = ", ".join('"%s" %d' % (s, i) for i, s in enumerate(sensors))
+    script = """set terminal pngcairo size 640,480 noenhanced
+set output '%s'
+set title 'The van found with its centre within 1 m (availability_centre_1m)'
+set xlabel 'sensor the model runs on'
+set ylabel 'fraction of frames'
+set yrange [0:1.05]
+set xrange [-0.3:%f]
+set xtics (%s)
+set key below
+set grid
+plot %s
+%s
+""" % (png, len(sensors) - 0.7, tics, ", ".join(plots), "\n".join(data))
+    subprocess.run(["gnuplot"], input=script.encode(), check=True)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
     main(sys.argv[1])
+    if len(sys.argv) == 3:
+        plot(sys.argv[1], sys.argv[2])

@@ -5,8 +5,9 @@
 # their training frames came from: fcnn_apollo16 (16 beams, the paper's VLP-16) and, under the
 # name fcnn_apollo, models/fcnn_apollo_park.onnx (64 beams): the fcnn_apollo recipe retrained in
 # today's (park) world with fcnn_apollo16's budget, so that nothing but the training sensor
-# differs (the shipped fcnn_apollo.onnx predates issue 25's world and had 2,400 steps). Both run
-# on every frame of each point (paired: the same frames), on a 16-, a 32- and a 64-beam sensor.
+# differs (the shipped fcnn_apollo.onnx predates issue 25's world and had 2,400 steps; it runs
+# beside them as `fcnn`). All run on every frame of each point (paired: the same frames), on a
+# 16-, a 32- and a 64-beam sensor.
 #
 # The window: the paper run's geometry (its vehicles, speeds, 1.5 s following gap and lanes,
 # scenarios/monza_serraglio_parabolica.yaml) with its timeline shortened to the two situations
@@ -34,6 +35,12 @@ overrides:
       params: {model: ../models/fcnn_apollo_park.onnx, objectness_thresh: 0.9,
                confidence_thresh: 0.1, min_height_m: 0.2, threads: 1}
     - {name: fcnn_apollo16, params: {min_height_m: 0.2, threads: 1}}
+    # The shipped fcnn_apollo.onnx (64 beams, pre-park world, 2,400 steps) with its card's
+    # configuration, beside the pair: the model of the default run (a third name is needed).
+    - name: fcnn
+      params: {model: ../models/fcnn_apollo.onnx, variant: compact, grid: 672, range_m: 70,
+               channels: 6, box: amodal, objectness_thresh: 0.9, confidence_thresh: 0.1,
+               min_points: 3, min_height_m: 0.2, threads: 1}
   evaluation.paper_findings: false  # the run's findings table is the default run's business
   outputs.report: false
   outputs.gnss: false

@@ -184,11 +184,13 @@ TEST(Study, TrainingDomainPairsTheModelsOnEachSensor) {
     std::ofstream(file) << lb::study_point_scenario(s, i);
     const lb::ScenarioConfig cfg = lb::load_scenario_file(file.string());
     EXPECT_EQ(cfg.lidar.spec.name, s.axes[0].values[i]);
-    ASSERT_EQ(cfg.detectors.size(), 2u);
+    ASSERT_EQ(cfg.detectors.size(), 3u);
     EXPECT_EQ(cfg.detectors[0].name, "fcnn_apollo");  // the 64-beam recipe, retrained
     EXPECT_EQ(cfg.detectors[0].params.at("model"), kSrc + "/models/fcnn_apollo_park.onnx");
     EXPECT_EQ(cfg.detectors[1].name, "fcnn_apollo16");
     EXPECT_EQ(cfg.detectors[1].params.count("model"), 0u);  // its card's default model
+    EXPECT_EQ(cfg.detectors[2].params.at("model"), kSrc + "/models/fcnn_apollo.onnx");
+    EXPECT_EQ(cfg.detectors[2].params.at("grid"), "672");
     EXPECT_EQ(cfg.duration_s, 30.0);
   }
   const auto has = [&](const std::string& m) {

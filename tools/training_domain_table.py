@@ -17,9 +17,11 @@ import sys
 from collections import defaultdict
 
 PHASES = ("following", "offset_following")
-# The study runs models/fcnn_apollo_park.onnx under the name fcnn_apollo (the 64-beam recipe).
-NAMES = {"fcnn_apollo": "64 beams (HDL-64E)", "fcnn_apollo16": "16 beams (VLP-16)"}
-ORDER = ("fcnn_apollo", "fcnn_apollo16")
+# The study runs models/fcnn_apollo_park.onnx under the name fcnn_apollo (the 64-beam recipe)
+# and the shipped models/fcnn_apollo.onnx under the name fcnn.
+NAMES = {"fcnn_apollo": "64 beams (fcnn_apollo_park)", "fcnn_apollo16": "16 beams (fcnn_apollo16)",
+         "fcnn": "64 beams (shipped fcnn_apollo: pre-park world, 2,400 steps)"}
+ORDER = ("fcnn_apollo", "fcnn_apollo16", "fcnn")
 
 
 def fmt(v, digits=2):
@@ -79,7 +81,7 @@ def plot(sweep, png):
             data.append("\n".join("%d %s" % (i, by[(s, d)][key] or "NaN")
                                    for i, s in enumerate(sensors) if (s, d) in by) + "\ne")
             plots.append("'-' using 1:2 with linespoints lw 2 dt %d lc %d title '%s, %s'" % (
-                dash, 1 + ORDER.index(d), "trained on " + NAMES[d].split(" (")[0], label))
+                dash, 1 + ORDER.index(d), "trained on " + NAMES[d].split(" (")[0] + (", shipped" if d == "fcnn" else ""), label))
     tics = ", ".join('"%s" %d' % (s, i) for i, s in enumerate(sensors))
     script = """set terminal pngcairo size 640,480 noenhanced
 set output '%s'

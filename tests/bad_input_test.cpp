@@ -197,7 +197,16 @@ std::vector<BadCase> bad_cases() {
                ":20: field 'weather.visibility_m': must be in [10"),
       scenario("weather_unknown_key", std::string(kScenario) + "weather: {snow_mmph: 5}\n",
                ":20: field 'weather.snow_mmph': unknown key (known: rain_rate_mmph, "
-               "visibility_m, wet_road)\n"),
+               "spray, visibility_m, wet_road)\n"),
+      scenario("weather_negative_rain", std::string(kScenario) + "weather: {rain_rate_mmph: -1}\n",
+               ":20: field 'weather.rain_rate_mmph': must be in [0"),
+      scenario("weather_spray_dry_road",
+               std::string(kScenario) + "weather: {spray: {enabled: true}}\n",
+               ":20: field 'weather.spray': spray needs a wet road: set weather.wet_road: true\n"),
+      scenario("weather_spray_drop_size",
+               std::string(kScenario) +
+                   "weather: {wet_road: true, spray: {enabled: true, mean_drop_mm: -0.3}}\n",
+               ":20: field 'weather.spray.mean_drop_mm': must be in [0.05"),
       scenario("world_tree_rows", std::string(kScenario) + "world: {vegetation: {tree_rows: 9}}\n",
                ":20: field 'world.vegetation.tree_rows': must be in [0, 8]\n"),
       scenario("world_pass_probability",

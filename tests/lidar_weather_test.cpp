@@ -83,7 +83,7 @@ void expect_wall_attenuated(const lb::Weather& w, double alpha) {
   cfg.weather = w;
   const auto foggy = by_beam(scan(scene, cfg));
   const std::vector<int> laser = lb::lasers_of_rings(cfg.spec);
-  int kept = 0, lost = 0;
+  int kept = 0, lost = 0, lost_to_drop = 0;
   for (const auto& [key, p] : clear) {
     const double z = p.z - cfg.spec.lasers[std::size_t(laser[p.ring])].vertical_offset_m;
     const double r = std::sqrt(p.x * p.x + p.y * p.y + z * z);
@@ -91,6 +91,17 @@ void expect_wall_attenuated(const lb::Weather& w, double alpha) {
     const double power = rho * (p.x / r) / (r * r) * t;
     if (std::abs(power / cfg.min_return_power - 1.0) < 1e-5) continue;  // float rounding
     const auto it = foggy.find(key);
+    // A rain drop's return (Kilic et al.: unlabelled, near the sensor) stands in for the wall's.
+    if (it != foggy.end() && it->second.material == 0) {
+      EXPECT_LT(std::hypot(it->second.x, it->second.y, it->second.z), 10.0);
+      continue;
+    }
+    if (it == foggy.end() && power >= cfg.min_return_power) {
+      // A drop won the beam and was itself lost: one just beyond the minimum range that the
+      // rain's range error moved inside it. Rare (bounded below).
+      ++lost_to_drop;
+      continue;
+    }
     ASSERT_EQ(it != foggy.end(), power >= cfg.min_return_power) << "at " << r << " m";
     if (it == foggy.end()) {
       ++lost;
@@ -102,6 +113,10 @@ void expect_wall_attenuated(const lb::Weather& w, double alpha) {
   }
   EXPECT_GT(kept, 100);
   EXPECT_GT(lost, 100);
+  EXPECT_LE(lost_to_drop, kept / 500);
+  if (w.rain_rate_mmph == 0.0) {
+    EXPECT_EQ(lost_to_drop, 0);
+  }
 }
 
 TEST(LidarWeather, FogAttenuatesWallReturnsByExpMinusTwoAlphaR) {
@@ -132,6 +147,7 @@ TEST(LidarWeather, RainMovesReturnsByAUniformRangeError) {
   double sum = 0.0, sq = 0.0, worst = 0.0;
   int n = 0;
   for (const auto& [key, p] : rainy) {
+    if (p.material == 0) continue;  // a rain drop's return (tests/lidar_drops_test.cpp)
     const double d = range(p) - range(clear.at(key));
     sum += d, sq += d * d, ++n;
     worst = std::max(worst, std::abs(d));

@@ -36,6 +36,24 @@ void read_blocked_sector(const Fields& f, std::optional<AzimuthSector>& out) {
   out = a;
 }
 
+// weather.spray (docs/scenarios.md): the drops behind vehicles on a wet road.
+void read_spray(const Fields& f, SprayConfig& out) {
+  f.opt("enabled", out.enabled);
+  f.opt("extinction_per_m", out.extinction_per_m);
+  // Up to MOR 3 m inside the spray at the reference speed; a denser one is a wall of water.
+  f.check_range("extinction_per_m", out.extinction_per_m, 0.0, 1.0);
+  f.opt("reference_speed_mps", out.reference_speed_mps);
+  f.check_range("reference_speed_mps", out.reference_speed_mps, 1.0, 100.0);
+  f.opt("speed_exponent", out.speed_exponent);
+  f.check_range("speed_exponent", out.speed_exponent, 0.0, 4.0);
+  f.opt("length_m", out.length_m);
+  f.check_range("length_m", out.length_m, 0.5, 50.0);
+  f.opt("mean_drop_mm", out.mean_drop_mm);
+  // Mist (0.05 mm) to splash (3 mm); smaller drops are never seen one by one.
+  f.check_range("mean_drop_mm", out.mean_drop_mm, 0.05, 3.0);
+  f.finish();
+}
+
 }  // namespace
 
 void read_lidar_faults(const Fields& f, LidarFaults& out, int rings) {
@@ -66,6 +84,10 @@ void read_weather(const Fields& f, Weather& out) {
   // 0 dry .. 300 mm/h, about the heaviest rain rates measured (cloudbursts).
   f.check_range("rain_rate_mmph", out.rain_rate_mmph, 0.0, 300.0);
   f.opt("wet_road", out.wet_road);
+  if (f.has("spray")) read_spray(f.child("spray"), out.spray);
+  f.node("spray");
+  if (out.spray.enabled && !out.wet_road)
+    f.fail("spray", "spray needs a wet road: set weather.wet_road: true");
   f.finish();
 }
 

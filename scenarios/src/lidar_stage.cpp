@@ -103,8 +103,17 @@ LidarFrame LidarStage::cast(double t0_s, const PoseHistory& history) {
       scene_->set_actor_motion(s0[i].actor_id, s0[i].T_world_vehicle, s1[i].T_world_vehicle);
   scene_->commit();
   const Pose& T_vs = cfg_.lidar.mount.T_vehicle_sensor;
+  // On a wet road with spray every vehicle, the ego too, drags its spray volume along.
+  std::vector<SprayEmitter> spray;
+  const Weather& w = cfg_.lidar.weather;
+  if (w.wet_road && w.spray.enabled)
+    for (size_t i = 0; i < s0.size() && i < cfg_.vehicles.size(); ++i) {
+      const VehicleType& t = cfg_.vehicles[i].type;
+      spray.push_back({s0[i].T_world_vehicle, s1[i].T_world_vehicle, t.length_m, t.width_m,
+                       t.height_m, 0.5 * (s0[i].speed_mps + s1[i].speed_mps)});
+    }
   LidarFrame frame = scanner_.scan(*scene_, s0[ego_index_].T_world_vehicle * T_vs,
-                                   s1[ego_index_].T_world_vehicle * T_vs, t0_s, frames_++);
+                                   s1[ego_index_].T_world_vehicle * T_vs, t0_s, frames_++, spray);
   // The "map" for detectors with `roi: track`: reaching past the corners of a 70 m grid.
   constexpr double kReach_m = 110.0;
   if (drivable_)

@@ -26,6 +26,17 @@ void validate_faults(const LidarFaults& f, int rings) {
     bad("faults.gain_sigma", "must be in [0, 10]");
 }
 
+void validate_spray(const Weather& w) {
+  const SprayConfig& s = w.spray;
+  if (!s.enabled) return;
+  if (!w.wet_road) bad("weather.spray.enabled", "spray needs a wet road (weather.wet_road: true)");
+  if (!(s.extinction_per_m >= 0.0)) bad("weather.spray.extinction_per_m", "must not be negative");
+  if (!(s.reference_speed_mps > 0.0)) bad("weather.spray.reference_speed_mps", "must be positive");
+  if (!(s.length_m > 0.0)) bad("weather.spray.length_m", "must be positive");
+  if (!(s.mean_drop_mm > 0.0)) bad("weather.spray.mean_drop_mm", "must be positive");
+  if (!(s.speed_exponent >= 0.0)) bad("weather.spray.speed_exponent", "must not be negative");
+}
+
 }  // namespace
 
 void validate(const LidarConfig& c) {
@@ -55,6 +66,7 @@ void validate(const LidarConfig& c) {
   if (c.weather.visibility_m && !(*c.weather.visibility_m > 0.0))
     bad("weather.visibility_m", "must be positive");
   if (!(c.weather.rain_rate_mmph >= 0.0)) bad("weather.rain_rate_mmph", "must not be negative");
+  validate_spray(c.weather);
 }
 
 }  // namespace lb

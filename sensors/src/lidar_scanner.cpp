@@ -2,6 +2,7 @@
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <lb/core/error.hpp>
+#include <lb/core/pose.hpp>
 #include <lb/sensors/lidar_returns.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
 #include <random>
@@ -48,7 +49,36 @@ struct ScanState {
   const std::vector<double>* ring_gains = nullptr;       // faults changing intensity, else null
   const std::vector<std::uint8_t>* ring_dead = nullptr;  // faults removing points, else null
   const Atmosphere* atmosphere = nullptr;                // weather, else null
+  bool drops = false;                      // rain or spray drops to draw (weather only)
+  std::vector<SprayBox> spray_boxes = {};  // the spray volumes at the block's middle, sensor frame
+  std::vector<SpraySpan> spans = {};       // the current beam's way through them
 };
+
+// The beam's spans through the spray volumes (in the sensor frame at its firing).
+void find_spans(ScanState& st, const SensorRay& ray) {
+  st.spans.clear();
+  for (const SprayBox& box : st.spray_boxes) {
+    const SpraySpan s = ray_through(box, ray.org_s, ray.dir_s);
+    if (s.enter_m <= s.leave_m) st.spans.push_back(s);
+  }
+}
+
+// The spray volumes of a block, at the sweep fraction of its middle sequence (a vehicle moves
+// about 2 cm in the 0.9 ms a block of 16 VLP-16 sequences lasts at 25 m/s).
+void place_spray(ScanState& st, const std::vector<SprayEmitter>& emitters, const SprayConfig& c) {
+  st.spray_boxes.clear();
+  if (emitters.empty()) return;
+  const double alpha =
+      std::clamp(st.block.t_rel_s[std::size_t(st.block.size / 2)] * st.cfg.rotation_hz, 0.0, 1.0);
+  Pose T_ws = Pose::Identity();
+  T_ws.linear() = st.motion.rotation(alpha);
+  T_ws.translation() = st.motion.p0 + alpha * st.motion.dp;
+  for (const SprayEmitter& e : emitters) {
+    SprayBox b =
+        spray_box(c, e, interpolate(e.T_world_vehicle_start, e.T_world_vehicle_end, alpha), T_ws);
+    if (b.alpha_per_m > 0.0) st.spray_boxes.push_back(b);
+  }
+}
 
 // A dead laser or the blocked sector: the beam returns nothing.
 bool removed_by_fault(const ScanState& st, std::uint16_t ring, const SensorRay& ray) {
@@ -111,6 +141,10 @@ bool make_point(ScanState& st, const detail::SelectedEcho& se, const SensorRay& 
 void emit_echoes(ScanState& st, std::size_t b, int q, LidarFrame& frame) {
   if (st.atmosphere) detail::apply_atmosphere(*st.atmosphere, st.cfg.return_mode, st.echoes);
   const SensorRay ray = sensor_ray(st, st.slots[b], q);
+  if (st.drops) {
+    find_spans(st, ray);
+    detail::apply_drops(*st.atmosphere, st.cfg.return_mode, st.spans, st.rng, st.echoes);
+  }
   for (const auto& se : st.echoes) {
     LidarPoint p;
     p.ring = st.slots[b].ring;
@@ -126,7 +160,13 @@ void collect_points(ScanState& st, int n_seq, LidarFrame& frame) {
     for (size_t b = 0; b < st.slots.size(); b += subs) {
       if (subs == 1) {  // one ray per beam: one echo in every mode, no grouping
         const CastHit& h = st.hits[b * n_seq + q];
-        if (!h.hit) continue;
+        if (!h.hit) {
+          if (st.drops) {  // a drop can return where nothing else does
+            st.echoes.clear();
+            emit_echoes(st, b, q, frame);
+          }
+          continue;
+        }
         const detail::SelectedEcho se{
             detail::single_ray_echo({h.range_m, h.cos_incidence, h.label}), 0};
         if (st.atmosphere) {  // weather may add a fog echo: the general path
@@ -144,7 +184,13 @@ void collect_points(ScanState& st, int n_seq, LidarFrame& frame) {
         const CastHit& h = st.hits[(b + k) * n_seq + q];
         if (h.hit) st.sub_hits.push_back({h.range_m, h.cos_incidence, h.label});
       }
-      if (st.sub_hits.empty()) continue;
+      if (st.sub_hits.empty()) {
+        if (st.drops) {
+          st.echoes.clear();
+          emit_echoes(st, b, q, frame);
+        }
+        continue;
+      }
       detail::select_echoes(st.sub_hits, subs, st.cfg.return_mode, st.echoes);
       emit_echoes(st, b, q, frame);
     }
@@ -190,12 +236,17 @@ LidarScanner::LidarScanner(LidarConfig config) : config_(std::move(config)) {
     ring_dead_.assign(std::size_t(rings), 0);
     for (int r : f.dead_rings) ring_dead_[std::size_t(r)] = 1;
   }
-  if (!config_.weather.clear()) atmosphere_ = make_atmosphere(config_.weather);
+  if (!config_.weather.clear()) {
+    const LidarSpec& s = config_.spec;
+    atmosphere_ = make_atmosphere(config_.weather, {s.beam_divergence_rad, config_.min_return_power,
+                                                    s.min_range_m, s.max_range_m});
+  }
 }
 
 LidarFrame LidarScanner::scan(const EmbreeScene& scene, const Pose& T_world_sensor_start,
                               const Pose& T_world_sensor_end, double t_start_s,
-                              std::uint64_t frame_index) const {
+                              std::uint64_t frame_index,
+                              const std::vector<SprayEmitter>& spray) const {
   const LidarSpec& spec = config_.spec;
   const double T = sweep_period_s();
   LidarFrame frame;
@@ -213,6 +264,8 @@ LidarFrame LidarScanner::scan(const EmbreeScene& scene, const Pose& T_world_sens
   if (!ring_gains_.empty()) st.ring_gains = &ring_gains_;
   if (!ring_dead_.empty()) st.ring_dead = &ring_dead_;
   if (atmosphere_.active()) st.atmosphere = &atmosphere_;
+  const bool spraying = atmosphere_.spray.enabled && !spray.empty();
+  st.drops = st.atmosphere && (!atmosphere_.rain.expected.empty() || spraying);
   if (spec.range_resolution_m > 0.0) st.inv_resolution = 1.0 / spec.range_resolution_m;
   const int block = std::max(1, config_.block_sequences);
   const size_t n_rays = st.slots.size() * size_t(block);
@@ -225,6 +278,7 @@ LidarFrame LidarScanner::scan(const EmbreeScene& scene, const Pose& T_world_sens
     const int n_seq = int(std::min<long long>(block, grid.end - n0));
     detail::fill_block(config_, motion, n0, n_seq, grid.period_s, t_start_s, st.block);
     detail::make_block_rays(config_, motion, st.slots, st.block, st.cast);
+    if (spraying) place_spray(st, spray, atmosphere_.spray);
     const int n_cast = int(st.slots.size()) * n_seq;
     cast_rays(scene, config_.ray_path, st.cast, n_cast, st.hits.data());
     collect_points(st, n_seq, frame);

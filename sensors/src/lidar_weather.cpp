@@ -23,6 +23,11 @@ constexpr int kSimpsonIntervals = 400;  // even
 // Goodin et al.'s simulator MAVS (src/sensors/lidar/lidar.cpp, Lidar::TraceRain) moves every
 // return in rain by a uniform error of up to 1.5 cm, whatever the rate.
 constexpr double kRainRangeNoiseM = 0.015;
+// The running count of visible rain drops along a beam, tabulated every 1 cm (the count rises
+// within the first ~15 m, where drops can be seen at all).
+constexpr double kRainTableStepM = 0.01;
+// A spray span's running count: intervals over the span (at most ~10 m inside one volume).
+constexpr int kSprayIntervals = 32;
 
 double overlap(double r_m) {
   if (r_m <= kOverlapStartM) return 0.0;
@@ -73,8 +78,9 @@ FogPeak Atmosphere::fog_peak(double r0_m) const {
   return peaks[std::size_t(std::min(i, double(peaks.size() - 1)))];
 }
 
-Atmosphere make_atmosphere(const Weather& w) {
+Atmosphere make_atmosphere(const Weather& w, const DropOptics& optics) {
   Atmosphere a;
+  a.optics = optics;
   a.alpha_per_m = rain_extinction_per_m(w.rain_rate_mmph);
   if (w.rain_rate_mmph > 0.0) a.rain_range_noise_m = kRainRangeNoiseM;
   a.wet_road = w.wet_road;
@@ -85,6 +91,13 @@ Atmosphere make_atmosphere(const Weather& w) {
     // Rain, when there is some, attenuates the backscatter's path too.
     a.peaks = fog_peaks(a.alpha_per_m, a.table_step_m);
   }
+  if (w.rain_rate_mmph > 0.0) {  // fog and rain both dim the drops: tau(r) = alpha r
+    const double r0 = optics.min_range_m, r1 = optics.max_range_m;
+    const int n = std::max(1, int(std::lround((r1 - r0) / kRainTableStepM)));
+    a.rain = drop_path(rain_drops(w.rain_rate_mmph), optics, r0, r1, n, a.alpha_per_m * r0,
+                       a.alpha_per_m);
+  }
+  if (w.wet_road) a.spray = w.spray;  // spray only on a wet road
   return a;
 }
 
@@ -130,6 +143,66 @@ void apply_atmosphere(const Atmosphere& a, ReturnMode mode, std::vector<Selected
     echoes = {{fog, 0}, last};
   } else {
     echoes = {{fog, 0}};
+  }
+}
+
+namespace {
+
+// A drop as an echo: its power and reflectivity-like intensity (rho_w x fill, attenuated), no
+// labels (material unknown, actor 0), like a fog return.
+Echo drop_echo(const DropEcho& d, double spray_t) {
+  Echo e;
+  e.range_m = d.range_m;
+  e.power = d.power * spray_t;
+  e.intensity =
+      round_half_up(100.0 * water_drop_reflectance() * d.fill * std::exp(-2.0 * d.tau) * spray_t);
+  return e;
+}
+
+}  // namespace
+
+void apply_drops(const Atmosphere& a, ReturnMode mode, const std::vector<SpraySpan>& spans,
+                 std::mt19937_64& rng, std::vector<SelectedEcho>& echoes) {
+  double r_end = a.optics.max_range_m;  // drops in front of the nearest echo only
+  for (auto& se : echoes) {
+    r_end = std::min(r_end, se.echo.range_m);
+    if (spans.empty()) continue;
+    const double t = spray_transmission(spans, se.echo.range_m);
+    se.echo.power *= t;
+    se.echo.intensity = round_half_up(se.echo.intensity * t);
+  }
+  Echo strongest, furthest;
+  const auto take = [&](const DropDraw& d, bool behind_spray) {
+    const auto t = [&](const DropEcho& e) {
+      return behind_spray ? spray_transmission(spans, e.range_m) : 1.0;
+    };
+    if (d.strongest.power > 0.0) {
+      const Echo e = drop_echo(d.strongest, t(d.strongest));
+      if (e.power > strongest.power) strongest = e;
+    }
+    if (d.furthest.power > 0.0 && d.furthest.range_m > furthest.range_m)
+      furthest = drop_echo(d.furthest, t(d.furthest));
+  };
+  if (!a.rain.expected.empty()) take(draw_drops(a.rain, a.optics, r_end, rng), !spans.empty());
+  for (const SpraySpan& s : spans) {
+    const double r0 = std::max(s.enter_m, a.optics.min_range_m), r1 = std::min(s.leave_m, r_end);
+    if (!(r1 > r0)) continue;
+    const DropPath path = drop_path(s.box->drops, a.optics, r0, r1, kSprayIntervals,
+                                    a.alpha_per_m * r0, a.alpha_per_m + s.box->alpha_per_m);
+    take(draw_drops(path, a.optics, r1, rng), false);
+  }
+  if (mode == ReturnMode::kLast) {  // a drop only where the target is missing or too weak
+    if (furthest.power > 0.0 && (echoes.empty() || echoes.back().echo.power < a.optics.min_power))
+      echoes = {{furthest, 0}};
+    return;
+  }
+  if (!(strongest.power > 0.0)) return;
+  if (!echoes.empty() && !(strongest.power > echoes[0].echo.power)) return;
+  if (mode == ReturnMode::kDual && !echoes.empty()) {
+    const SelectedEcho last{echoes.back().echo, 1};
+    echoes = {{strongest, 0}, last};
+  } else {
+    echoes = {{strongest, 0}};
   }
 }
 

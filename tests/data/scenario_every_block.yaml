@@ -33,7 +33,12 @@ sensors:
       window_transmission: 0.95
       ring_gain: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1.1]
       gain_sigma: 0.02
-weather: {visibility_m: 500, rain_rate_mmph: 2, wet_road: true}
+weather:
+  visibility_m: 500
+  rain_rate_mmph: 2
+  wet_road: true
+  spray: {enabled: true, extinction_per_m: 0.1, reference_speed_mps: 25, speed_exponent: 2,
+          length_m: 10, mean_drop_mm: 0.3}
 world:
   seed: 3
   vegetation: {trees: true, tree_spacing_m: 9, tree_rows: 3, row_gap_m: 7, first_row_m: 4,

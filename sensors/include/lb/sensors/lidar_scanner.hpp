@@ -51,9 +51,10 @@ class LidarScanner {
   // One revolution over [t_start_s, t_start_s + 1/f). The scene's actor motions must already
   // span that interval (ray time 0 = sweep start, 1 = sweep end). Firings lie on a grid of
   // whole sequence periods since t = 0, so back-to-back sweeps neither overlap nor leave gaps.
+  // `spray`: the vehicles that throw up spray (used when the weather has spray on a wet road).
   LidarFrame scan(const EmbreeScene& scene, const Pose& T_world_sensor_start,
-                  const Pose& T_world_sensor_end, double t_start_s,
-                  std::uint64_t frame_index) const;
+                  const Pose& T_world_sensor_end, double t_start_s, std::uint64_t frame_index,
+                  const std::vector<SprayEmitter>& spray = {}) const;
 
   double sweep_period_s() const { return 1.0 / config_.rotation_hz; }
   const LidarConfig& config() const { return config_; }

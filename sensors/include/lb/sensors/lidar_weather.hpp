@@ -1,6 +1,9 @@
 #pragma once
 // Weather in the LiDAR model (issue 25, item 2): fog as extinction plus backscatter returns after
-// Hahner et al. 2021, rain as extinction. docs/lidar.md, "Weather", has the formulas and sources.
+// Hahner et al. 2021, rain as extinction (Goodin et al. 2019) plus drop returns (Kilic et al.
+// 2021), the wet road, and spray behind vehicles. docs/lidar.md, "Weather", has the formulas and
+// sources.
+#include <lb/sensors/lidar_drops.hpp>
 #include <lb/sensors/lidar_returns.hpp>
 #include <lb/sensors/lidar_spec.hpp>
 #include <optional>
@@ -13,8 +16,11 @@ struct Weather {
   std::optional<double> visibility_m;  // meteorological optical range of fog; none = no fog [m]
   double rain_rate_mmph = 0.0;         // rain rate; 0 = dry [mm/h]
   bool wet_road = false;               // a water film on the road surfaces (asphalt, paint, kerbs)
+  SprayConfig spray;                   // drops thrown up behind vehicles (needs wet_road); off
 
-  bool clear() const { return !visibility_m && rain_rate_mmph == 0.0 && !wet_road; }
+  bool clear() const {
+    return !visibility_m && rain_rate_mmph == 0.0 && !wet_road && !spray.enabled;
+  }
 };
 
 // Koschmieder: the distance at which contrast falls to 5 %, so alpha = -ln(0.05) / V ~ 3.0 / V
@@ -45,11 +51,18 @@ struct Atmosphere {
   bool wet_road = false;                  // road returns x wet_surface_return_ratio
   double wet_internal_reflectance = 0.0;  // r_int of diffuse light under the film (Lekner-Dorf)
 
+  DropOptics optics;  // the beam and threshold that decide whether one drop is seen
+  DropPath rain;      // visible rain drops from the minimum to the maximum range; empty if dry
+  SprayConfig spray;  // the spray volumes' model (off: no volumes)
+
   bool active() const { return alpha_per_m > 0.0 || wet_road; }
+  // Drop returns to draw (rain, or spray volumes when the scan has emitters).
+  bool has_drops() const { return !rain.expected.empty() || spray.enabled; }
   FogPeak fog_peak(double r0_m) const;
 };
 
-Atmosphere make_atmosphere(const Weather& weather);
+// `optics` sets the beam and threshold for drop returns (LidarScanner fills it from its config).
+Atmosphere make_atmosphere(const Weather& weather, const DropOptics& optics = {});
 
 // A wet road (docs/lidar.md, "Weather"): a flat water film (n = 1.33) over a Lambertian surface
 // of albedo A. Fresnel reflectance of unpolarised light at the air-water interface:
@@ -71,6 +84,14 @@ namespace detail {
 // intensity x exp(-2 alpha r); with fog, the fog return replaces the strongest echo when it is
 // stronger (strongest, dual) as Hahner et al. decide; last return keeps the hard target.
 void apply_atmosphere(const Atmosphere& a, ReturnMode mode, std::vector<SelectedEcho>& echoes);
+// Then the drops (Kilic et al. 2021) on the beam's path, the beam running through `spans` of
+// spray: hard echoes x the spray's two-way transmission; rain drops drawn in front of the first
+// echo (on the whole range when there is none) and spray drops inside each span; the strongest
+// drop replaces the strongest echo when it is stronger (strongest; dual: the hard target stays
+// the last), in last mode the furthest drop stands in only for a missing or too weak target.
+// Draws from `rng` only where drops can be seen.
+void apply_drops(const Atmosphere& a, ReturnMode mode, const std::vector<SpraySpan>& spans,
+                 std::mt19937_64& rng, std::vector<SelectedEcho>& echoes);
 }  // namespace detail
 
 }  // namespace lb

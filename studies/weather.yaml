@@ -8,8 +8,9 @@
 # and closing on the van), not the whole 240 s. A full-length point costs about 4 min wall on an
 # idle 2-core development machine; on the shared machine this study was run on, a point got a
 # quarter of a core and ran at 0.05 simulated s per s, so 12 points of 50 s would have taken
-# about 2 hours. At 24 s a point costs about 8-10 min there and the grid about 50 min with
-# --jobs 2 (minutes on an idle machine). The paper's in-line window (100-130 s) is not in it.
+# about 2 hours. At 24 s a point cost 161 s CPU and 865 s wall on average there (costs.csv),
+# the grid about 75 min with --jobs 2 (minutes on an idle machine). The paper's in-line window
+# (100-130 s) is not in it.
 # The road is wet in every point (spray needs a wet road; the wet road's lower ground-return
 # rate so applies throughout), the rain axis sets the rain on top of it.
 #   lidarbench sweep studies/weather.yaml --out out/sweeps/weather --jobs 2

@@ -175,8 +175,8 @@ TEST(BenchReport, TargetsAreJudged) {
   const lb::BenchFigures f = lb::extract_bench_figures(all_inputs());
   EXPECT_FALSE(*figure(f, "lidar_mrays_per_s_per_core")->met);  // 12 < 20
   EXPECT_FALSE(*figure(f, "lidar_revolution_ms")->met);         // 2.4 ms CPU > 1.5
-  EXPECT_TRUE(*figure(f, "geometric_hz")->met);                 // 500 >= 200
-  EXPECT_TRUE(*figure(f, "geometric_vs_pcl_ratio")->met);       // 20 >= 5
+  EXPECT_TRUE(*figure(f, "geometric_hz")->met);                 // 500 >= 500
+  EXPECT_TRUE(*figure(f, "geometric_vs_pcl_ratio")->met);       // 20 >= 6
   EXPECT_TRUE(*figure(f, "fcnn_compact_ms")->met);              // 80 <= 100
   EXPECT_TRUE(*figure(f, "run_default_s")->met);
   EXPECT_TRUE(*figure(f, "peak_rss_mib")->met);

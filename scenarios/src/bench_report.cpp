@@ -154,11 +154,12 @@ void geometric_figures(const BenchSuite& s, FigureSink& k) {
   const auto pcl = counter(s, "BM_PclBaseline", "frame_hz");
   const auto same = counter(s, "BM_SideBySideRatio", "speedup_vs_pcl");
   auto& v = k.out.figures;
-  k.add(v, target(fig("geometric_hz", "Hz", "geometric detector"), 200.0, false, geo), geo);
+  // Targets of issue 20 (500 Hz; 6x the PCL baseline in the same run).
+  k.add(v, target(fig("geometric_hz", "Hz", "geometric detector"), 500.0, false, geo), geo);
   k.add(v, fig("geometric_lshape_hz", "Hz", "geometric + L-shape fit"), lshape);
   k.add(v, fig("pcl_euclidean_baseline_hz", "Hz", "PCL voxel+RANSAC+Euclidean"), pcl);
   const auto r = ratio(geo, pcl);
-  k.add(v, target(fig("geometric_vs_pcl_ratio", "x", "geometric / PCL baseline"), 5.0, false, r),
+  k.add(v, target(fig("geometric_vs_pcl_ratio", "x", "geometric / PCL baseline"), 6.0, false, r),
         r);
   k.add(v, fig("geometric_vs_pcl_same_process_ratio", "x", "same, alternating per frame"), same);
 }

@@ -372,6 +372,16 @@ TEST(FcnnDetector, RegistryRequiresAModel) {
   EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.3);
 }
 
+// Apollo cnnseg's input as the fcnn_apollo cards set it: 672 cells over +-70 m, 6 channels,
+// the compact widths, amodal boxes.
+static void expect_apollo_input(const lb::FcnnConfig& c) {
+  EXPECT_EQ(c.grid.cells, 672);
+  EXPECT_DOUBLE_EQ(c.grid.range_m, 70.0);
+  EXPECT_EQ(c.grid.channels, 6);
+  EXPECT_EQ(c.variant, lb::FcnnVariant::kCompact);
+  EXPECT_EQ(c.box, lb::FcnnBoxMode::kAmodal);
+}
+
 // fcnn_apollo: the fcnn detector with the fcnn_apollo model card's configuration (docs/models.md)
 // as its defaults; given params win, and it reports its own name.
 TEST(FcnnDetector, ApolloEntryHasTheModelCardsDefaults) {
@@ -380,11 +390,7 @@ TEST(FcnnDetector, ApolloEntryHasTheModelCardsDefaults) {
   EXPECT_EQ(p.at("model"), "a.onnx");
   EXPECT_EQ(p.at("grid"), "512");
   const lb::FcnnConfig c = lb::parse_fcnn_params(lb::fcnn_apollo_params({{"model", "a.onnx"}}));
-  EXPECT_EQ(c.grid.cells, 672);
-  EXPECT_DOUBLE_EQ(c.grid.range_m, 70.0);
-  EXPECT_EQ(c.grid.channels, 6);
-  EXPECT_EQ(c.variant, lb::FcnnVariant::kCompact);
-  EXPECT_EQ(c.box, lb::FcnnBoxMode::kAmodal);
+  expect_apollo_input(c);
   EXPECT_DOUBLE_EQ(c.cluster.objectness_thresh, 0.9);  // chosen on val (docs/models.md)
   EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.1);
   EXPECT_EQ(c.cluster.min_points, 3);
@@ -406,11 +412,7 @@ TEST(FcnnDetector, Apollo16EntryHasItsModelCardsDefaults) {
   EXPECT_EQ(p.at("model"), "b.onnx");
   EXPECT_EQ(p.at("objectness_thresh"), "0.6");
   const lb::FcnnConfig c = lb::parse_fcnn_params(lb::fcnn_apollo16_params({{"model", "b.onnx"}}));
-  EXPECT_EQ(c.grid.cells, 672);
-  EXPECT_DOUBLE_EQ(c.grid.range_m, 70.0);
-  EXPECT_EQ(c.grid.channels, 6);
-  EXPECT_EQ(c.variant, lb::FcnnVariant::kCompact);
-  EXPECT_EQ(c.box, lb::FcnnBoxMode::kAmodal);
+  expect_apollo_input(c);
   EXPECT_DOUBLE_EQ(c.cluster.objectness_thresh, 0.5);  // chosen on its val (docs/models.md)
   EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.1);
   EXPECT_EQ(c.cluster.min_points, 3);

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "lidar_scenes.hpp"
+#include "study_point.hpp"
 
 namespace {
 
@@ -167,15 +168,8 @@ TEST(LidarDrops, RainZeroIsTheClearFrameAndTheSameSeedTheSameFrame) {
 // A scenario's `weather: {rain_rate_mmph: 0}` is no weather at all (the scanner then runs the
 // clear code: the frame above).
 TEST(LidarDrops, ScenarioRainZeroIsClearWeather) {
-  const std::string src = LB_SOURCE_DIR;
-  const lb::Study s = lb::load_study_text(
-      "base: ../scenarios/following.yaml\naxes:\n  weather.rain_rate_mmph: [0, 10]\n",
-      src + "/studies/test.yaml");
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("lb_drops_rain_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(file) << lb::study_point_scenario(s, 0);
-  const lb::ScenarioConfig cfg = lb::load_scenario_file(file.string());
-  std::filesystem::remove(file);
+  const lb::ScenarioConfig cfg = lb_test::study_point_config(
+      "base: ../scenarios/following.yaml\naxes:\n  weather.rain_rate_mmph: [0, 10]\n", 0);
   EXPECT_TRUE(cfg.lidar.weather.clear());
 }
 
@@ -263,16 +257,10 @@ TEST(LidarDrops, SprayAttenuatesWhatLiesBehindItByExpMinusTwoAlphaL) {
 }
 
 TEST(LidarDrops, SprayIsASweepAxis) {
-  const std::string src = LB_SOURCE_DIR;
-  const lb::Study s = lb::load_study_text(
+  const lb::ScenarioConfig cfg = lb_test::study_point_config(
       "base: ../scenarios/following.yaml\noverrides:\n  weather.wet_road: true\naxes:\n"
       "  weather.spray.enabled: [false, true]\n  weather.spray.extinction_per_m: [0.05]\n",
-      src + "/studies/test.yaml");
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("lb_drops_test_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(file) << lb::study_point_scenario(s, 1);
-  const lb::ScenarioConfig cfg = lb::load_scenario_file(file.string());
-  std::filesystem::remove(file);
+      1);
   EXPECT_TRUE(cfg.lidar.weather.spray.enabled);
   EXPECT_EQ(cfg.lidar.weather.spray.extinction_per_m, 0.05);
   EXPECT_TRUE(cfg.lidar.weather.wet_road);

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "lidar_scenes.hpp"
+#include "study_point.hpp"
 
 namespace {
 
@@ -269,17 +270,11 @@ TEST(LidarWeather, FogPeakTableIsARunningMaximumNearTheSensor) {
 }
 
 TEST(LidarWeather, WeatherAndFaultsAreSweepAxes) {
-  const std::string src = LB_SOURCE_DIR;
-  const lb::Study s = lb::load_study_text(
+  const lb::ScenarioConfig cfg = lb_test::study_point_config(
       "base: ../scenarios/following.yaml\naxes:\n  weather.visibility_m: [50, 200]\n"
       "  weather.rain_rate_mmph: [5]\n  sensors.lidar.faults.dead_rings: [3]\n"
       "  sensors.lidar.faults.window_transmission: [0.8]\n",
-      src + "/studies/test.yaml");
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("lb_weather_test_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(file) << lb::study_point_scenario(s, 1);
-  const lb::ScenarioConfig cfg = lb::load_scenario_file(file.string());
-  std::filesystem::remove(file);
+      1);
   EXPECT_EQ(cfg.lidar.weather.visibility_m, 200.0);
   EXPECT_EQ(cfg.lidar.weather.rain_rate_mmph, 5.0);
   EXPECT_EQ(cfg.lidar.faults.dead_rings, std::vector<int>{3});

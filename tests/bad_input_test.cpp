@@ -397,6 +397,26 @@ TEST(PcdHeaderRegression, HeaderLinesInTheFormatsOrderOnce) {
             "SIZE");
 }
 
+// pcd_fuzz (CI, 2026-12-21): PCL 1.13's header loop goes on after DATA while lines start with a
+// header word, so a SIZE or COUNT line after DATA changed the layout the checks were made for
+// (SIGSEGV; a 128 GB allocation). A vertical tab splits a stream's values but not PCL's.
+TEST(PcdHeaderRegression, NothingAfterDataThatPclReadsAsHeader) {
+  const std::string h =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "POINTS 1\nDATA ascii\n";
+  EXPECT_EQ(config_error_field(write_file("data_ok.pcd", h + "\n# note\n1 2 3\n")), "(accepted)");
+  EXPECT_EQ(config_error_field(write_file("data_size.pcd", h + "SIZE 4 4 5\n1 2 3\n")), "SIZE");
+  EXPECT_EQ(config_error_field(write_file("data_count.pcd", h + "\n# c\n  COUNT 99 1 1\n1 2 3\n")),
+            "COUNT");
+  EXPECT_EQ(config_error_field(write_file("data_prefix.pcd", h + "WIDTH6HIG\n1 2 3\n")), "WIDTH");
+  EXPECT_EQ(config_error_field(write_file("data_columns.pcd", h + "COLUMNS a b\n1 2 3\n")),
+            "COLUMNS");
+  EXPECT_EQ(config_error_field(write_file(
+                "vtab.pcd", "VERSION 0.7\nFIELDS x\vy z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                            "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")),
+            "");
+}
+
 // pcd_fuzz: an empty binary_compressed cloud whose sizes claim 1.1 GB uncompressed (PCL
 // allocates what the file claims, whatever WIDTH says).
 TEST(PcdHeaderRegression, EmptyCompressedCloudMustClaimNoBytes) {

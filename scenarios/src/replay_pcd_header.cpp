@@ -27,6 +27,36 @@ struct PcdHeader {
   std::uint64_t data_offset = 0;  // bytes before the data [B]
 };
 
+// PCL 1.13 splits a header line at spaces, tabs and CRs only, a stream at any whitespace: a
+// vertical tab or form feed would give the two a different number of values.
+void check_plain_text(const std::string& line, const std::string& f, int n) {
+  for (const char c : line)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r') || c == 0x7f)
+      throw ConfigError(f, n, "", "control character in a PCD header line (bad PCD header)");
+}
+
+// PCL 1.13's header loop does not stop at DATA: it goes on while lines are empty, comments or
+// start with a header word (prefixes: "SIZEx" is SIZE, COLUMNS is FIELDS), so a SIZE or COUNT
+// line after DATA redefines the layout that the size checks here were made for (SIGSEGV and a
+// 128 GB allocation in PCL, found by pcd_fuzz). The first other line ends its header.
+void check_nothing_pcl_reads_as_header(std::istream& in, const std::string& f, int data_line) {
+  static const char* const kPclWords[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE",
+                                          "COUNT",   "WIDTH",  "HEIGHT",    "POINTS", "DATA",
+                                          "VIEWPOINT"};
+  std::string line;
+  for (int n = data_line + 1; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::string word;
+    if (!(ls >> word)) return;  // blanks only: PCL's header ends here
+    if (word[0] == '#') continue;
+    for (const char* key : kPclWords)
+      if (word.rfind(key, 0) == 0)
+        throw ConfigError(f, n, key, "header line after DATA (bad PCD header)");
+    return;
+  }
+}
+
 PcdHeader read_header(std::ifstream& in, const std::string& f) {
   PcdHeader h;
   std::string line;
@@ -36,6 +66,7 @@ PcdHeader read_header(std::ifstream& in, const std::string& f) {
     std::istringstream ls(line);
     std::string key;
     if (!(ls >> key) || key[0] == '#') continue;
+    check_plain_text(line, f, n);
     static const char* const kKeys[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                         "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
     int index = -1;
@@ -56,6 +87,7 @@ PcdHeader read_header(std::ifstream& in, const std::string& f) {
     if (key == "DATA") {
       const auto at = in.tellg();
       h.data_offset = at < 0 ? 0 : std::uint64_t(at);
+      check_nothing_pcl_reads_as_header(in, f, n);
       break;
     }
   }
@@ -103,6 +135,9 @@ void check_data_size(PcdHeader& h, const std::string& f, std::uint64_t file_byte
     throw ConfigError(f, h.line_of["POINTS"], "POINTS",
                       std::to_string(points) + " points claimed, but the " + data +
                           " data after the header has only " + std::to_string(left) + " bytes");
+  // PCL 1.13 reads POINTS into an int (a file this big is ~4 GB: only a hostile one).
+  if (points > INT32_MAX)
+    throw ConfigError(f, h.line_of["POINTS"], "POINTS", "more than 2^31 - 1 points (PCL's limit)");
 }
 
 // binary_compressed data starts with two little-endian uint32: the compressed and the

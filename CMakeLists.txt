@@ -28,6 +28,8 @@ lb_add_library(lb_detectors detectors lb_core lb::pcl lb::opencv)
 target_link_libraries(lb_detectors PUBLIC ${CMAKE_DL_LIBS})  # detector plugins (dlopen)
 # oneDNN and OpenMP only inside detectors/src/fcnn/onednn_adapter.cpp.
 target_link_libraries(lb_detectors PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
+# The shipped models' folder (models/) for detectors' default model files (fcnn/params.cpp).
+target_compile_definitions(lb_detectors PRIVATE LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 lb_add_library(lb_eval eval lb_core Boost::headers)
 lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,13 +1,11 @@
 # Beams and rotation rate on the paper's run: VLP-16 vs HDL-32E vs HDL-64E, 5/10/15 Hz, the
 # LiDAR at two mounting heights, the geometric detector and its L-shape variant.
-# 3 x 3 x 2 = 18 points of 240 simulated seconds (195 before issue 19 rebuilt the paper's run;
-# the costs below were measured then, so add about a quarter). The sensor models bound the
-# rate: the HDL-64E's spec tops out at 15 Hz, so 20 Hz would fail validation when the study is
-# loaded.
-# Cost (measured on 6 s shortened runs of every point on a busy 2-core machine, scaled to
-# 195 s): a VLP-16 point about 2 min wall, HDL-32E about 5 min, HDL-64E about 15 min (4x the
-# VLP-16's rays; higher rates mean more frames to detect). The grid: about 70 min with
-# --jobs 2 on 2 cores; as a Slurm array / Kubernetes Indexed Job, the slowest point's time.
+# 3 x 3 x 2 = 18 points of 240 simulated seconds. The sensor models bound the rate: the
+# HDL-64E's spec tops out at 15 Hz, so 20 Hz would fail validation when the study is loaded.
+# Cost, measured on an idle 2-core machine through tools/slurm/sweep.sbatch (docs/sweeps.md,
+# "Cost of scale"): a VLP-16 point 17-24 s wall, an HDL-32E point 35-49 s, an HDL-64E point
+# 72-87 s; the grid 14 min one point at a time; as a Slurm array / Kubernetes Indexed Job, the
+# slowest point's time.
 #   lidarbench sweep studies/beams_and_rate.yaml --out out/sweeps/beams_and_rate --jobs 2
 name: beams_and_rate
 base: ../scenarios/monza_serraglio_parabolica.yaml

@@ -3,32 +3,31 @@
 # fcnn_apollo). The LiDAR models and their sources: docs/lidar.md, "Weather"; what the study
 # showed: docs/sweeps.md, "The weather study".
 #
-# A shorter window of the paper's run: its first 24 s (the ego following the van staggered, the
-# van ahead-right, for 20 s, then the first overtake starting: the ego accelerating in its lane
-# and closing on the van), not the whole 240 s. A full-length point costs about 4 min wall on an
-# idle 2-core development machine; on the shared machine this study was run on, a point got a
-# quarter of a core and ran at 0.05 simulated s per s, so 12 points of 50 s would have taken
-# about 2 hours. At 24 s a point cost 161 s CPU and 865 s wall on average there (costs.csv),
-# the grid about 75 min with --jobs 2 (minutes on an idle machine). The paper's in-line window
-# (100-130 s) is not in it.
+# The whole paper run (240 s: following staggered, two overtakes, the in-line window), where the
+# van stays 3-22 m from the sensor: fog down to MOR 30 m leaves it its returns, so the
+# visibility axis goes on to 20 and 10 m, where it loses them (docs/sweeps.md, "Results: the
+# weather study"). About 2 min wall a point on an idle 2-core machine, 37 min for the 20 points
+# one at a time (docs/sweeps.md, "Cost of scale").
 # The road is wet in every point (spray needs a wet road; the wet road's lower ground-return
 # rate so applies throughout), the rain axis sets the rain on top of it.
 #   lidarbench sweep studies/weather.yaml --out out/sweeps/weather --jobs 2
 name: weather
 base: ../scenarios/monza_serraglio_parabolica.yaml
 overrides:
-  duration_s: 24
   weather.wet_road: true
   outputs.report: false  # per-point report.html is not needed for the table
   outputs.gnss: false
-  evaluation.paper_findings: false  # the paper's findings need the whole run
+  evaluation.paper_findings: false  # the findings table is the default run's business
 axes:
-  weather.visibility_m: [1000, 100, 30]  # fog's MOR [m]: haze, fog, dense fog
+  weather.visibility_m: [1000, 100, 30, 20, 10]  # fog's MOR [m]: haze, fog, dense fog, 20 and 10 m
   weather.rain_rate_mmph: [0, 10]        # [mm/h]: none, heavy rain
   weather.spray.enabled: [false, true]   # spray behind every vehicle (ego and van)
 metrics:
   - exact.availability
   - exact.availability_centre_1m
+  - exact.by_range.1.availability  # the van 10-20 m from the sensor (evaluation.range_bins_m)
+  - exact.by_range.2.availability  # 20-40 m
+  - exact.by_range.3.availability  # 40-70 m
   - exact.x_loc.mean_offset_m
   - exact.y_loc.mean_offset_m
   - exact.roi.false_positives

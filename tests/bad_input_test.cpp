@@ -411,9 +411,10 @@ TEST(PcdHeaderRegression, NothingAfterDataThatPclReadsAsHeader) {
   EXPECT_EQ(config_error_field(write_file("data_prefix.pcd", h + "WIDTH6HIG\n1 2 3\n")), "WIDTH");
   EXPECT_EQ(config_error_field(write_file("data_columns.pcd", h + "COLUMNS a b\n1 2 3\n")),
             "COLUMNS");
-  EXPECT_EQ(config_error_field(write_file(
-                "vtab.pcd", "VERSION 0.7\nFIELDS x\vy z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                            "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")),
+  EXPECT_EQ(config_error_field(
+                write_file("vtab.pcd",
+                           "VERSION 0.7\nFIELDS x\vy z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                           "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")),
             "");
 }
 

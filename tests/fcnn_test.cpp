@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -370,6 +371,27 @@ TEST(FcnnDetector, RegistryRequiresAModel) {
   EXPECT_EQ(c.grid.cells, 512);
   EXPECT_EQ(c.box, lb::FcnnBoxMode::kHeading);
   EXPECT_DOUBLE_EQ(c.cluster.confidence_thresh, 0.3);
+}
+
+// The shipped default models are found from any working directory without $LB_SOURCE_DIR (a
+// Slurm task runs in its submit folder: the training-domain study failed there).
+TEST(FcnnDetector, DefaultModelsAreFoundFromAnyWorkingDirectory) {
+  const fs::path shipped = fs::path(LB_SOURCE_DIR) / "models/fcnn_apollo16.onnx";
+  ASSERT_TRUE(fs::exists(shipped)) << shipped;
+  const char* env = std::getenv("LB_SOURCE_DIR");
+  const std::string saved = env ? env : "";
+  const fs::path cwd = fs::current_path();
+  unsetenv("LB_SOURCE_DIR");
+  fs::current_path(temp_dir("elsewhere"));
+  std::string model;
+  try {
+    model = lb::fcnn_apollo16_params({}).at("model");
+  } catch (const std::exception& e) {
+    model = e.what();
+  }
+  fs::current_path(cwd);
+  if (env) setenv("LB_SOURCE_DIR", saved.c_str(), 1);
+  EXPECT_EQ(fs::path(model), shipped);
 }
 
 // Apollo cnnseg's input as the fcnn_apollo cards set it: 672 cells over +-70 m, 6 channels,

@@ -171,6 +171,24 @@ TEST(Study, RelativePathsBecomeAbsolute) {
   EXPECT_EQ(doc["detectors"][0].as<std::string>(), "geometric");
 }
 
+// studies/weather.yaml (docs/sweeps.md): the whole paper run at every point, fog down to MOR
+// 10 m (the van stays within 22 m: at 30 m it keeps its returns), with the range-bin metrics.
+TEST(Study, WeatherCoversTheWholePaperRunAndFiveVisibilities) {
+  const lb::Study s = lb::load_study_file(kSrc + "/studies/weather.yaml");
+  ASSERT_EQ(s.axes.size(), 3u);
+  EXPECT_EQ(s.axes[0].values, (std::vector<std::string>{"1000", "100", "30", "20", "10"}));
+  EXPECT_EQ(s.point_count(), 20u);
+  EXPECT_NE(std::find(s.metrics.begin(), s.metrics.end(), "exact.by_range.2.availability"),
+            s.metrics.end());
+  for (const std::size_t i : {std::size_t(0), std::size_t(19)}) {
+    const fs::path file = temp_dir("weather") / "scenario.yaml";
+    std::ofstream(file) << lb::study_point_scenario(s, i);
+    const lb::ScenarioConfig cfg = lb::load_scenario_file(file.string());
+    EXPECT_EQ(cfg.duration_s, 240.0);
+    EXPECT_EQ(cfg.detectors.size(), 4u);
+  }
+}
+
 // studies/training_domain.yaml (docs/paper.md): the 64- and the 16-beam-trained FCNNs, both on
 // every point (paired on the same frames), at 16, 32 and 64 beams, in one window holding
 // staggered and in-line following.
@@ -234,7 +252,7 @@ fs::path fake_runner(const fs::path& dir) {
       << " ] && grep -q 'rotation_hz: 20' \"$2\""
          " && grep -q 'cell_size_m: 0.4' \"$2\"; then echo boom >&2; exit 1; fi\n"
          "echo '{\"detectors\": {\"geometric\": {\"frames\": 30, \"exact\": {\"availability\": "
-         "'$a'}},"
+         "'$a', \"by_range\": [{\"availability\": 0.1}, {\"availability\": 0.9}]}},"
          " \"other\": {\"frames\": 30}}}' > \"$4/results.json\"\n"
          "printf 'frame,name,n_points\\n0,van,10\\n0,ego,99\\n1,van,20\\n' > \"$4/gt.csv\"\n"
          "echo '{\"status\": \"complete\", \"wall_s\": 1.5}' > \"$4/run.json\"\n";
@@ -296,6 +314,20 @@ TEST(Sweep, LocalRunWritesTheTableAndResumes) {
           .find("index,sensors.lidar.rotation_hz,detectors.geometric.params.cell_size_m,detector,"
                 "frames\n0,10,0.2,geometric,30\n0,10,0.2,other,30\n"),
       0u);
+  // A metric may index a results.json list (the range bins): by_range.1 is the second bin.
+  const lb::Study by_range = lb::load_study_text(
+      read(kQuick) + "metrics: [exact.by_range.1.availability, exact.by_range.2.availability]\n",
+      kQuick);
+  EXPECT_EQ(lb::run_sweep(by_range, opt).failed, 0u);
+  EXPECT_NE(read(opt.out_dir / "sweep.csv").find("\n0,10,0.2,geometric,0.9,\n"), std::string::npos)
+      << read(opt.out_dir / "sweep.csv");
+  // A metric no point has (the empty bin) gets no figure and a line in the report; the figures
+  // after it are still drawn (its empty plot used to stop gnuplot's script).
+  EXPECT_NE(read(opt.out_dir / "report.html")
+                .find("No point has a value of exact.by_range.2.availability (no figure)."),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(opt.out_dir / "plots/axis0_exact.by_range.2.availability.png"));
+  EXPECT_GT(fs::file_size(opt.out_dir / "plots/axis1_exact.by_range.1.availability.png"), 0u);
   // Another grid (other overrides, other axes) in the same folder is refused.
   EXPECT_THROW(lb::run_sweep(lb::load_study_text(read(kQuick) + "  seed: [3]\n", kQuick), opt),
                lb::ConfigError);

@@ -40,9 +40,9 @@ void check_plain_text(const std::string& line, const std::string& f, int n) {
 // line after DATA redefines the layout that the size checks here were made for (SIGSEGV and a
 // 128 GB allocation in PCL, found by pcd_fuzz). The first other line ends its header.
 void check_nothing_pcl_reads_as_header(std::istream& in, const std::string& f, int data_line) {
-  static const char* const kPclWords[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE",
-                                          "COUNT",   "WIDTH",  "HEIGHT",    "POINTS", "DATA",
-                                          "VIEWPOINT"};
+  static const char* const kPclWords[] = {"VERSION", "FIELDS", "COLUMNS",  "SIZE",
+                                          "TYPE",    "COUNT",  "WIDTH",    "HEIGHT",
+                                          "POINTS",  "DATA",   "VIEWPOINT"};
   std::string line;
   for (int n = data_line + 1; std::getline(in, line); ++n) {
     if (line.empty()) continue;

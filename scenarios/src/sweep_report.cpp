@@ -127,6 +127,17 @@ std::string table_html(const SweepManifest& m, const std::vector<SweepRow>& rows
   return h.str() + "</table>\n";
 }
 
+// The metrics no point produced (a range bin the target never entered): they get no figure,
+// since an empty plot is a gnuplot error that stopped the script and every figure after it.
+std::vector<std::string> metrics_without_values(const SweepManifest& m,
+                                                const std::vector<SweepRow>& rows) {
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < m.metrics.size(); ++k)
+    if (std::none_of(rows.begin(), rows.end(), [&](const SweepRow& r) { return r.metrics[k]; }))
+      out.push_back(m.metrics[k]);
+  return out;
+}
+
 }  // namespace
 
 fs::path write_sweep_report(const fs::path& dir, const SweepManifest& m,
@@ -135,9 +146,15 @@ fs::path write_sweep_report(const fs::path& dir, const SweepManifest& m,
   fs::create_directories(plots);
   std::vector<Figure> figs;
   std::string script;
+  const std::vector<std::string> without_values = metrics_without_values(m, rows);
   for (std::size_t a = 0; a < m.axes.size(); ++a)
     for (std::size_t k = 0; k < m.metrics.size() && !rows.empty(); ++k) {
       const fs::path png = plots / ("axis" + std::to_string(a) + "_" + m.metrics[k] + ".png");
+      if (std::count(without_values.begin(), without_values.end(), m.metrics[k])) {
+        std::error_code ec;
+        fs::remove(png, ec);  // nor an old one from an earlier merge
+        continue;
+      }
       figs.push_back({m.metrics[k] + " vs " + m.axes[a].path, png});
       script += figure_script(m, rows, a, k, png);
     }
@@ -155,6 +172,12 @@ fs::path write_sweep_report(const fs::path& dir, const SweepManifest& m,
   h << ". Table: <a href=\"sweep.csv\">sweep.csv</a>; each point's run folder: points/NNNN/"
        ".</p>\n";
   if (!plot_error.empty()) h << "<p><b>No figures:</b> " << html(plot_error) << "</p>\n";
+  if (!without_values.empty() && !rows.empty()) {
+    h << "<p>No point has a value of";
+    for (std::size_t i = 0; i < without_values.size(); ++i)
+      h << (i ? ", " : " ") << html(without_values[i]);
+    h << " (no figure).</p>\n";
+  }
   for (const Figure& f : figs)
     if (fs::exists(f.png))
       h << "<figure><img src=\"plots/" << html(f.png.filename().string()) << "\"><figcaption>"

@@ -60,8 +60,16 @@ std::optional<double> at_path(const json& j, const std::string& dotted) {
   while (true) {
     const std::size_t dot = dotted.find('.', start);
     const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (!cur->is_object() || !cur->contains(key)) return std::nullopt;
-    cur = &(*cur)[key];
+    if (cur->is_array()) {
+      // A list is entered by its index ("by_range.2.availability"), as assertions do.
+      const bool digits = !key.empty() && key.size() < 6 &&
+                          key.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || std::stoul(key) >= cur->size()) return std::nullopt;
+      cur = &(*cur)[std::stoul(key)];
+    } else {
+      if (!cur->is_object() || !cur->contains(key)) return std::nullopt;
+      cur = &(*cur)[key];
+    }
     if (dot == std::string::npos) break;
     start = dot + 1;
   }

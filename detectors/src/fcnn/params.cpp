@@ -7,6 +7,7 @@
 #include <lb/detectors/roi_filter.hpp>
 #include <set>
 #include <stdexcept>
+#include <vector>
 
 namespace lb {
 namespace {
@@ -38,16 +39,21 @@ bool to_bool(const std::string& key, const std::string& v) {
   throw std::invalid_argument(key + ": '" + v + "' is not true or false");
 }
 
-// A default model file `rel` (models/...) under $LB_SOURCE_DIR, else the working directory.
+// A default model file `rel` (models/...): under $LB_SOURCE_DIR when set, else under the source
+// tree the binary was built from (as tracks and sensor models are found), else the working
+// directory. Without the built-in folder a sweep run from its output folder (a Slurm task's
+// working directory is its submit folder) did not find the shipped models.
 std::string default_model_file(const std::string& rel) {
-  if (const char* src = std::getenv("LB_SOURCE_DIR")) {
-    const std::filesystem::path p = std::filesystem::path(src) / rel;
+  std::vector<std::filesystem::path> tried;
+  if (const char* src = std::getenv("LB_SOURCE_DIR"))
+    tried.push_back(std::filesystem::path(src) / rel);
+  tried.push_back(std::filesystem::path(LB_SOURCE_DIR) / rel);
+  tried.push_back(rel);
+  for (const auto& p : tried)
     if (std::filesystem::is_regular_file(p)) return p.string();
-  }
-  if (std::filesystem::is_regular_file(rel)) return rel;
-  throw std::invalid_argument("model: no model file given and " + rel +
-                              " does not exist (the project has no trained FCNN weights yet; "
-                              "pass model: <file.onnx|file.prototxt>)");
+  throw std::invalid_argument("model: no model file given and " + rel + " is not in " +
+                              std::string(LB_SOURCE_DIR) +
+                              " nor the working directory (pass model: <file.onnx|file.prototxt>)");
 }
 
 // Default model: models/fcnn_<variant>.onnx.

@@ -57,10 +57,10 @@ void validate_mirror_passes(const FcnnConfig& config);
 std::unique_ptr<Detector> make_fcnn_detector(const DetectorParams& params);
 
 // The "fcnn_apollo" detector's params (docs/models.md, "fcnn_apollo"): `params` with the model
-// card's defaults added where absent: model models/fcnn_apollo.onnx (under $LB_SOURCE_DIR, else
-// the working directory), variant compact, grid 672, range_m 70, channels 6, box amodal and the
-// thresholds chosen on the model's val split. Throws std::invalid_argument when the file is
-// missing and no model is given.
+// card's defaults added where absent: model models/fcnn_apollo.onnx (under $LB_SOURCE_DIR
+// when set, else the build's source tree, else the working directory), variant compact, grid
+// 672, range_m 70, channels 6, box amodal and the thresholds chosen on the model's val split.
+// Throws std::invalid_argument when the file is missing and no model is given.
 DetectorParams fcnn_apollo_params(DetectorParams params);
 // The registry factory of "fcnn_apollo": an FcnnDetector of fcnn_apollo_params(params), named so.
 std::unique_ptr<Detector> make_fcnn_apollo_detector(const DetectorParams& params);

@@ -418,6 +418,19 @@ TEST(PcdHeaderRegression, NothingAfterDataThatPclReadsAsHeader) {
             "");
 }
 
+// pcd_fuzz (2026-12-21): PCL ends its header at a line of blanks (a lone CR), not at an empty
+// line, and then read a cloud without fields (SIGSEGV).
+TEST(PcdHeaderRegression, BlankLineEndsPclsHeader) {
+  const std::string body =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "POINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_EQ(config_error_field(write_file("empty_line.pcd", "\n# c\n" + body)), "(accepted)");
+  EXPECT_EQ(config_error_field(write_file("cr_line.pcd", "\n\r\n# c\n" + body)), "");
+  EXPECT_EQ(
+      config_error_field(write_file("blank_line.pcd", "VERSION 0.7\n  \t\n" + body.substr(12))),
+      "");
+}
+
 // pcd_fuzz: an empty binary_compressed cloud whose sizes claim 1.1 GB uncompressed (PCL
 // allocates what the file claims, whatever WIDTH says).
 TEST(PcdHeaderRegression, EmptyCompressedCloudMustClaimNoBytes) {

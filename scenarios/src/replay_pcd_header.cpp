@@ -62,10 +62,15 @@ PcdHeader read_header(std::ifstream& in, const std::string& f) {
   std::string line;
   int last_index = -1;  // position in kKeys of the last header line read
   for (int n = 1; n <= 100 && std::getline(in, line); ++n) {
+    const bool empty = line.empty();
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
     std::string key;
-    if (!(ls >> key) || key[0] == '#') continue;
+    // PCL 1.13 skips only an empty line: one of blanks (a lone CR) ends its header there, and
+    // it then read a cloud without fields (SIGSEGV, found by pcd_fuzz).
+    if (!(ls >> key) && !empty)
+      throw ConfigError(f, n, "", "a line of only blanks in the PCD header (bad PCD header)");
+    if (empty || key[0] == '#') continue;
     check_plain_text(line, f, n);
     static const char* const kKeys[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                         "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};

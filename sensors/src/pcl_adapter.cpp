@@ -1,5 +1,6 @@
 // The one file of sensors/ where PCL types appear: LidarFrame <-> PCD.
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
@@ -157,6 +158,41 @@ pcl::PCLPointCloud2 to_blob(const LidarFrame& frame, const PcdFields& fields) {
   return blob;
 }
 
+// PCL's own reading of the header, checked before it reads the body: its fields must lay out
+// the point it sizes (offsets the running sum of count x type size, point_step their total).
+// Each divergence between check_pcd_header's model and PCL's parser that pcd_fuzz found broke
+// this (the fields lost at a line of blanks, a SIZE line after DATA), so it guards against the
+// ones not found yet.
+void check_pcl_header(pcl::PCDReader& reader, const std::filesystem::path& path) {
+  pcl::PCLPointCloud2 header;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_idx = 0;
+  bool ok = false;
+  try {  // std::length_error and the like, as from read() below
+    ok = reader.readHeader(path.string(), header, origin, orientation, version, data_type,
+                           data_idx) >= 0;
+  } catch (const std::exception&) {
+  }
+  if (!ok || header.fields.empty() || data_idx == 0)
+    throw ConfigError(path.string(), 0, "", "not a readable PCD file (bad header)");
+  std::uint64_t offset = 0;
+  for (const pcl::PCLPointField& f : header.fields) {
+    // `SIZE 2` with `TYPE F` is no type (size 0) and leaves the float read 2 bytes short.
+    const int size = pcl::getFieldSize(f.datatype);
+    if (size == 0 || f.count < 1 || f.offset != offset)
+      throw ConfigError(path.string(), 0, "SIZE",
+                        "field '" + f.name +
+                            "': its SIZE, TYPE and COUNT are no PCD type (bad "
+                            "PCD header)");
+    offset += std::uint64_t(size) * f.count;
+  }
+  if (offset != header.point_step)
+    throw ConfigError(path.string(), 0, "SIZE",
+                      "PCL reads the header as another point layout (bad PCD header)");
+}
+
 }  // namespace
 
 void write_pcd(const LidarFrame& frame, const std::filesystem::path& path,
@@ -182,6 +218,7 @@ LidarFrame read_pcd(const std::filesystem::path& path) {
   // PCL's reader also throws standard exceptions on some bad headers (std::length_error from
   // a huge ASCII field count, found by pcd_fuzz): the same one-line error as a failed read.
   int read_status = -1;
+  check_pcl_header(reader, path);
   try {
     read_status = reader.read(path.string(), blob);
   } catch (const std::exception&) {

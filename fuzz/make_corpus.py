@@ -172,6 +172,12 @@ put("pcd", "compressed_claims_4g.pcd",
     xyz_hdr.encode() + struct.pack("<II", len(packed), 0xFFFFFFF0) + packed)
 put("pcd", "xyz_only.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
     "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n")
+# Shapes of the PCL 1.13 crashes pcd_fuzz found (docs/reliability.md), refused now: a header
+# line after DATA (PCL's header loop goes on) and a line of blanks in the header (it ends there).
+put("pcd", "header_line_after_data.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+    "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\nSIZE 4 4 5\n1 2 3\n")
+put("pcd", "blank_line_in_header.pcd", "\n\r\n# c\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
+    "TYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")
 
 # --- KITTI ----------------------------------------------------------------------------------
 put("kitti_bin", "unit.bin", b"".join(struct.pack("<ffff", 5 + i, i, -1.5, 0.1 * i) for i in range(8)))

@@ -252,7 +252,8 @@ fs::path fake_runner(const fs::path& dir) {
       << " ] && grep -q 'rotation_hz: 20' \"$2\""
          " && grep -q 'cell_size_m: 0.4' \"$2\"; then echo boom >&2; exit 1; fi\n"
          "echo '{\"detectors\": {\"geometric\": {\"frames\": 30, \"exact\": {\"availability\": "
-         "'$a', \"by_range\": [{\"availability\": 0.1}, {\"availability\": 0.9}]}},"
+         "'$a', \"by_range\": [{\"availability\": 0.1}, {\"availability\": 0.9}], "
+         "\"pr\": {\"bev_iou_0.5\": {\"ap\": 0.7}}}},"
          " \"other\": {\"frames\": 30}}}' > \"$4/results.json\"\n"
          "printf 'frame,name,n_points\\n0,van,10\\n0,ego,99\\n1,van,20\\n' > \"$4/gt.csv\"\n"
          "echo '{\"status\": \"complete\", \"wall_s\": 1.5}' > \"$4/run.json\"\n";
@@ -314,12 +315,16 @@ TEST(Sweep, LocalRunWritesTheTableAndResumes) {
           .find("index,sensors.lidar.rotation_hz,detectors.geometric.params.cell_size_m,detector,"
                 "frames\n0,10,0.2,geometric,30\n0,10,0.2,other,30\n"),
       0u);
-  // A metric may index a results.json list (the range bins): by_range.1 is the second bin.
+  // A metric may index a results.json list (the range bins: by_range.1 is the second bin) and
+  // name a key with dots in it (bev_iou_0.5), as assertions do (json_path.hpp).
   const lb::Study by_range = lb::load_study_text(
-      read(kQuick) + "metrics: [exact.by_range.1.availability, exact.by_range.2.availability]\n",
+      read(kQuick) +
+          "metrics: [exact.by_range.1.availability, exact.by_range.2.availability, "
+          "exact.pr.bev_iou_0.5.ap]\n",
       kQuick);
   EXPECT_EQ(lb::run_sweep(by_range, opt).failed, 0u);
-  EXPECT_NE(read(opt.out_dir / "sweep.csv").find("\n0,10,0.2,geometric,0.9,\n"), std::string::npos)
+  EXPECT_NE(read(opt.out_dir / "sweep.csv").find("\n0,10,0.2,geometric,0.9,,0.7\n"),
+            std::string::npos)
       << read(opt.out_dir / "sweep.csv");
   // A metric no point has (the empty bin) gets no figure and a line in the report; the figures
   // after it are still drawn (its empty plot used to stop gnuplot's script).

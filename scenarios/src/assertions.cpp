@@ -8,6 +8,8 @@
 #include <lb/scenarios/junit.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 
+#include "json_path.hpp"
+
 namespace lb {
 namespace {
 
@@ -50,30 +52,6 @@ Assertion read_one(const Fields& f, const std::string& file, int line) {
   return a;
 }
 
-// Walks a dotted path; a key may itself contain dots ("pr.bev_iou_0.5.ap"), so at each level
-// the longest matching key wins. Array elements are addressed by index ("by_range.0.n").
-const json* find_path(const json& node, const std::string& path) {
-  if (node.is_object()) {
-    for (std::size_t end = path.size(); end != std::string::npos && end > 0;
-         end = path.rfind('.', end - 1)) {
-      const auto it = node.find(path.substr(0, end));
-      if (it == node.end()) continue;
-      if (end == path.size()) return &*it;
-      if (const json* hit = find_path(*it, path.substr(end + 1))) return hit;
-    }
-    return nullptr;
-  }
-  if (node.is_array()) {
-    const std::size_t dot = path.find('.');
-    const std::string head = path.substr(0, dot);
-    if (head.empty() || head.find_first_not_of("0123456789") != std::string::npos) return nullptr;
-    const std::size_t i = std::stoul(head);
-    if (i >= node.size()) return nullptr;
-    return dot == std::string::npos ? &node[i] : find_path(node[i], path.substr(dot + 1));
-  }
-  return nullptr;
-}
-
 std::string key_list(const json& obj) {
   std::string out;
   for (auto it = obj.begin(); it != obj.end(); ++it) out += (out.empty() ? "" : ", ") + it.key();
@@ -109,7 +87,7 @@ std::string group_error(const json& node, const std::string& here) {
 
 // Walks `path` through the schema; returns "" when it ends at a number (or null) leaf, else
 // why not, with the valid names at the level where it went wrong. "*" matches any one key;
-// as in find_path, a key may contain dots and the longest one that leads somewhere wins.
+// as in find_json_path, a key may contain dots and the longest one that leads somewhere wins.
 std::string schema_error(const json& node, const std::string& path, const std::string& at) {
   const std::string where = at.empty() ? "" : " under '" + at + "'";
   const std::string head = path.substr(0, path.find('.'));
@@ -157,7 +135,7 @@ const json* locate(const json& results, const Assertion& a, std::string& why) {
     why = "detector '" + a.detector + "' has no '" + a.gt + "' results";
     return nullptr;
   }
-  const json* m = find_path(det[a.gt], a.metric);
+  const json* m = find_json_path(det[a.gt], a.metric);
   if (m) return m;
   // The loader has checked the path, so a missing phase is one that had no frames in this run.
   const std::string phase = phase_of(a.metric);

@@ -8,6 +8,7 @@
 #include <lb/scenarios/sweep.hpp>
 #include <sstream>
 
+#include "json_path.hpp"
 #include "sweep_manifest.hpp"
 
 namespace lb {
@@ -54,27 +55,12 @@ std::optional<double> points_on_target(const fs::path& folder, const std::string
   return sum / static_cast<double>(n);
 }
 
+// A metric's value: the number at its dotted path (json_path.hpp: keys may hold dots, list
+// elements are addressed by index), or none.
 std::optional<double> at_path(const json& j, const std::string& dotted) {
-  const json* cur = &j;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (cur->is_array()) {
-      // A list is entered by its index ("by_range.2.availability"), as assertions do.
-      const bool digits = !key.empty() && key.size() < 6 &&
-                          key.find_first_not_of("0123456789") == std::string::npos;
-      if (!digits || std::stoul(key) >= cur->size()) return std::nullopt;
-      cur = &(*cur)[std::stoul(key)];
-    } else {
-      if (!cur->is_object() || !cur->contains(key)) return std::nullopt;
-      cur = &(*cur)[key];
-    }
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  if (!cur->is_number()) return std::nullopt;
-  return cur->get<double>();
+  const json* v = find_json_path(j, dotted);
+  if (!v || !v->is_number()) return std::nullopt;
+  return v->get<double>();
 }
 
 std::string csv_field(const std::string& s) {

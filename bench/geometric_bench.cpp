@@ -1,9 +1,10 @@
-// Frame time of the geometric detectors per stage on analytic VLP-16 frames of a van scene,
-// side by side with a PCL baseline in the style of Autoware's euclidean_cluster (voxel grid,
+// Frame time of the geometric detectors per stage on analytic VLP-16 frames of a van scene and
+// on ray-cast VLP-16 frames of the generated Monza world along the paper's route (the default
+// run's clutter: park, fences, buildings; issue 25), side by side with a PCL baseline in the style of Autoware's euclidean_cluster (voxel grid,
 // RANSAC ground plane, pcl::EuclideanClusterExtraction) tuned to find the same vans.
 // Run on one core: taskset -c 0 build/bin/geometric_bench
 // Instruction counts, repeatable on a loaded machine: the *Fixed benchmarks run exactly the ten
-// frames once, e.g. valgrind --tool=callgrind --toggle-collect='lb::GeometricDetector::detect*'
+// frames once (BM_GeometricWorldFixed: the ten world frames), e.g. valgrind --tool=callgrind --toggle-collect='lb::GeometricDetector::detect*'
 // build/bin/geometric_bench --benchmark_filter=BM_GeometricFixed (docs/performance.md).
 #include <benchmark/benchmark.h>
 
@@ -17,6 +18,11 @@
 #include <chrono>
 #include <lb/detectors/geometric.hpp>
 #include <map>
+
+#include <lb/core/pose.hpp>
+#include <lb/scenarios/track_yaml.hpp>
+#include <lb/sensors/lidar_scanner.hpp>
+#include <lb/sim/world.hpp>
 
 #include "../tests/geometric_scene.hpp"
 
@@ -38,12 +44,52 @@ const std::vector<lb::LidarFrame>& frames() {
   return f;
 }
 
-void run_geometric(benchmark::State& state, bool lshape) {
-  auto det = lshape ? lb::make_geometric_lshape_detector({}) : lb::make_geometric_detector({});
+// Ten VLP-16 revolutions (the default scenario's sensor: 10 Hz, 1.8 m up, strongest return) of
+// the generated Monza world with every default family, at s = 3,000 to 5,700 m (the paper's
+// route, Serraglio to Parabolica), the van 12 m ahead one lane to the right and a car 15 m
+// behind: the frames the default run's detectors see, in the world they see them.
+const std::vector<lb::LidarFrame>& world_frames() {
+  static const std::vector<lb::LidarFrame> f = [] {
+    auto device = std::make_shared<lb::EmbreeDevice>();
+    const lb::Track track = lb::load_track("monza");
+    lb::EmbreeScene scene(device, lb::build_world_mesh(track), {});
+    lb::TriangleMesh van, car;
+    van.add_box({-2.5f, -1.0f, 0.0f}, {2.5f, 1.0f, 2.5f}, lb::Material::kVehicleBody);
+    car.add_box({-2.2f, -0.9f, 0.0f}, {2.2f, 0.9f, 1.5f}, lb::Material::kVehicleBody);
+    scene.add_actor(1, van);
+    scene.add_actor(2, car);
+    const lb::LidarScanner scanner(lb::LidarConfig{});
+    std::vector<lb::LidarFrame> out;
+    for (int k = 0; k < 10; ++k) {
+      const double s = 3000.0 + 300.0 * k;
+      const auto pose_at = [&](double s_m, double lateral_m, double z_m) {
+        const Eigen::Vector2d p = track.point(s_m, lateral_m);
+        return lb::planar_pose(p.x(), p.y(), z_m, track.at(s_m).heading_rad);
+      };
+      scene.set_actor_pose(1, pose_at(s + 12.0, -3.5, 0.0));
+      scene.set_actor_pose(2, pose_at(s - 15.0, 0.0, 0.0));
+      scene.commit();
+      const lb::Pose T_world_sensor = pose_at(s, 0.0, 1.8);
+      out.push_back(scanner.scan(scene, T_world_sensor, T_world_sensor, 0.1 * k, k));
+    }
+    return out;
+  }();
+  return f;
+}
+
+// On the world frames each frame is another place, so no track is confirmed: the tentative
+// ones are output (the same work per frame) so that `obstacles` counts what was found.
+void run_geometric(benchmark::State& state, bool lshape, bool world = false) {
+  lb::DetectorParams params;
+  if (world) params["output_unconfirmed"] = "true";
+  auto det = lshape ? lb::make_geometric_lshape_detector(params)
+                    : lb::make_geometric_detector(params);
+  const std::vector<lb::LidarFrame>& fs = world ? world_frames() : frames();
   std::map<std::string, double> stage_ms;
-  std::size_t n = 0, obstacles = 0;
+  std::size_t n = 0, obstacles = 0, points = 0;
   for (auto _ : state) {
-    const auto& f = frames()[n % frames().size()];
+    const auto& f = fs[n % fs.size()];
+    points += f.points.size();
     const auto r = det->detect(f);
     for (const auto& t : r.timings) stage_ms[t.stage] += t.ms;
     obstacles += r.obstacles.size();
@@ -52,12 +98,15 @@ void run_geometric(benchmark::State& state, bool lshape) {
   }
   for (const auto& [stage, ms] : stage_ms) state.counters[stage + "_ms"] = ms / n;
   state.counters["obstacles"] = static_cast<double>(obstacles) / n;
+  state.counters["points"] = static_cast<double>(points) / n;
   state.counters["frame_hz"] =
       benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
 }
 
 void BM_Geometric(benchmark::State& state) { run_geometric(state, false); }
 void BM_GeometricLShape(benchmark::State& state) { run_geometric(state, true); }
+void BM_GeometricWorld(benchmark::State& state) { run_geometric(state, false, true); }
+void BM_GeometricLShapeWorld(benchmark::State& state) { run_geometric(state, true, true); }
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
@@ -141,8 +190,11 @@ void BM_SideBySideRatio(benchmark::State& state) {
 
 BENCHMARK(BM_Geometric)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeometricLShape)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeometricWorld)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeometricLShapeWorld)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclBaseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SideBySideRatio)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Geometric)->Name("BM_GeometricFixed")->Iterations(10);
 BENCHMARK(BM_PclBaseline)->Name("BM_PclBaselineFixed")->Iterations(10);
+BENCHMARK(BM_GeometricWorld)->Name("BM_GeometricWorldFixed")->Iterations(10);
 BENCHMARK_MAIN();

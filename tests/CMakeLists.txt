@@ -14,3 +14,5 @@ foreach(src ${test_srcs})
 endforeach()
 # The browser test reads Chromium's screenshot and the figures with OpenCV.
 target_link_libraries(report_browser_test PRIVATE lb::opencv)
+# The PCL adapter's test runs PCL's own RANSAC beside the adapter's.
+target_link_libraries(pcl_adapter_test PRIVATE lb::pcl)

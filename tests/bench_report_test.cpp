@@ -29,6 +29,10 @@ const char* kGeometricJson = R"({"benchmarks": [
      "cluster_ms": 0.5},
     {"name": "BM_GeometricLShape", "run_type": "iteration", "iterations": 300,
      "real_time": 2500.0, "cpu_time": 2500.0, "time_unit": "us", "frame_hz": 400.0},
+    {"name": "BM_GeometricWorld", "run_type": "iteration", "iterations": 250, "real_time": 2.2,
+     "cpu_time": 2.2, "time_unit": "ms", "frame_hz": 450.0},
+    {"name": "BM_GeometricLShapeWorld", "run_type": "iteration", "iterations": 100,
+     "real_time": 4.0, "cpu_time": 4.0, "time_unit": "ms", "frame_hz": 250.0},
     {"name": "BM_PclBaseline", "run_type": "iteration", "iterations": 20, "real_time": 0.04,
      "cpu_time": 0.04, "time_unit": "s", "frame_hz": 25.0},
     {"name": "BM_SideBySideRatio", "run_type": "iteration", "iterations": 18,
@@ -137,6 +141,8 @@ TEST(BenchReport, ExtractsEveryHeadlineFigureExactly) {
                                                      {"lidar_revolution_ms", 2.4},
                                                      {"geometric_hz", 500.0},
                                                      {"geometric_lshape_hz", 400.0},
+                                                     {"geometric_world_hz", 450.0},
+                                                     {"geometric_lshape_world_hz", 250.0},
                                                      {"pcl_euclidean_baseline_hz", 25.0},
                                                      {"geometric_vs_pcl_ratio", 20.0},
                                                      {"geometric_vs_pcl_same_process_ratio", 19.5},
@@ -176,6 +182,7 @@ TEST(BenchReport, TargetsAreJudged) {
   EXPECT_FALSE(*figure(f, "lidar_mrays_per_s_per_core")->met);  // 12 < 20
   EXPECT_FALSE(*figure(f, "lidar_revolution_ms")->met);         // 2.4 ms CPU > 1.5
   EXPECT_TRUE(*figure(f, "geometric_hz")->met);                 // 500 >= 500
+  EXPECT_FALSE(*figure(f, "geometric_world_hz")->met);          // 450 < 500 on world frames
   EXPECT_TRUE(*figure(f, "geometric_vs_pcl_ratio")->met);       // 20 >= 6
   EXPECT_TRUE(*figure(f, "fcnn_compact_ms")->met);              // 80 <= 100
   EXPECT_TRUE(*figure(f, "run_default_s")->met);
@@ -235,7 +242,7 @@ TEST(BenchReport, AbsentSuitesAndErrorsAreMissingNotZero) {
   const lb::BenchFigures f = lb::extract_bench_figures(in);
   EXPECT_TRUE(f.figures.empty());
   EXPECT_EQ(figure(f, "geometric_hz"), nullptr);
-  EXPECT_EQ(f.missing.size(), 27u);  // every headline figure (14 of the FCNN), no FCNN stages
+  EXPECT_EQ(f.missing.size(), 29u);  // every headline figure (14 of the FCNN), no FCNN stages
   const lb::BenchSuite empty = lb::parse_benchmark_json(R"({"benchmarks": []})", "e");
   EXPECT_TRUE(empty.entries.empty());
 }

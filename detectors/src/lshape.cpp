@@ -12,20 +12,32 @@ struct Projection {
   double c1_min, c1_max, c2_min, c2_max;
 };
 
+// The bounds are kept in locals: through p's members every store to p.c1 could alias them, so
+// they were reloaded and compared with a branch per point (issue 25: the park world's ~60
+// clusters a frame made this half the L-shape fit's time). The same values in the same order.
 void project(const std::vector<Eigen::Vector2f>& pts, double theta, Projection& p) {
   const double c = std::cos(theta), s = std::sin(theta);
-  p.c1.resize(pts.size());
-  p.c2.resize(pts.size());
-  p.c1_min = p.c2_min = std::numeric_limits<double>::max();
-  p.c1_max = p.c2_max = std::numeric_limits<double>::lowest();
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    p.c1[i] = c * pts[i].x() + s * pts[i].y();
-    p.c2[i] = -s * pts[i].x() + c * pts[i].y();
-    p.c1_min = std::min(p.c1_min, p.c1[i]);
-    p.c1_max = std::max(p.c1_max, p.c1[i]);
-    p.c2_min = std::min(p.c2_min, p.c2[i]);
-    p.c2_max = std::max(p.c2_max, p.c2[i]);
+  const std::size_t n = pts.size();
+  p.c1.resize(n);
+  p.c2.resize(n);
+  double* c1 = p.c1.data();
+  double* c2 = p.c2.data();
+  double c1_min = std::numeric_limits<double>::max(), c2_min = c1_min;
+  double c1_max = std::numeric_limits<double>::lowest(), c2_max = c1_max;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = c * pts[i].x() + s * pts[i].y();
+    const double b = -s * pts[i].x() + c * pts[i].y();
+    c1[i] = a;
+    c2[i] = b;
+    c1_min = std::min(c1_min, a);
+    c1_max = std::max(c1_max, a);
+    c2_min = std::min(c2_min, b);
+    c2_max = std::max(c2_max, b);
   }
+  p.c1_min = c1_min;
+  p.c1_max = c1_max;
+  p.c2_min = c2_min;
+  p.c2_max = c2_max;
 }
 
 // Distance of each point to the nearer of the two parallel edges of each axis (Alg. 3, 4).
@@ -42,27 +54,40 @@ double closeness(const Projection& p, double d0) {
   return score;
 }
 
-double variance(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
+// The population variance of v[0, n), summed in order (mean first, then the squares).
+double variance(const double* v, std::size_t n) {
+  if (n == 0) return 0.0;
   double mean = 0.0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
+  for (std::size_t i = 0; i < n; ++i) mean += v[i];
+  mean /= static_cast<double>(n);
   double var = 0.0;
-  for (double x : v) var += (x - mean) * (x - mean);
-  return var / static_cast<double>(v.size());
+  for (std::size_t i = 0; i < n; ++i) var += (v[i] - mean) * (v[i] - mean);
+  return var / static_cast<double>(n);
 }
 
 // Zhang et al. 2017 Alg. 4: each point assigned to its nearer edge; minus the sum of the
-// variances of the two sets of edge distances.
+// variances of the two sets of edge distances. Both candidates are stored and only the chosen
+// set's count advances (no branch per point); the bounds in locals, as in project().
 double variance_score(const Projection& p, std::vector<double>& e1, std::vector<double>& e2) {
-  e1.clear();
-  e2.clear();
-  for (std::size_t i = 0; i < p.c1.size(); ++i) {
-    const double d1 = edge_distance(p.c1[i], p.c1_min, p.c1_max);
-    const double d2 = edge_distance(p.c2[i], p.c2_min, p.c2_max);
-    (d1 < d2 ? e1 : e2).push_back(d1 < d2 ? d1 : d2);
+  const std::size_t n = p.c1.size();
+  e1.resize(n);
+  e2.resize(n);
+  double* d1s = e1.data();
+  double* d2s = e2.data();
+  const double* c1 = p.c1.data();
+  const double* c2 = p.c2.data();
+  const double c1_min = p.c1_min, c1_max = p.c1_max, c2_min = p.c2_min, c2_max = p.c2_max;
+  std::size_t n1 = 0, n2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d1 = edge_distance(c1[i], c1_min, c1_max);
+    const double d2 = edge_distance(c2[i], c2_min, c2_max);
+    const bool first = d1 < d2;
+    d1s[n1] = d1;
+    d2s[n2] = d2;
+    n1 += first ? 1 : 0;
+    n2 += first ? 0 : 1;
   }
-  return -variance(e1) - variance(e2);
+  return -variance(d1s, n1) - variance(d2s, n2);
 }
 
 struct Scorer {

@@ -162,6 +162,15 @@ void geometric_figures(const BenchSuite& s, FigureSink& k) {
   k.add(v, target(fig("geometric_vs_pcl_ratio", "x", "geometric / PCL baseline"), 6.0, false, r),
         r);
   k.add(v, fig("geometric_vs_pcl_same_process_ratio", "x", "same, alternating per frame"), same);
+  // The same detectors on ray-cast frames of the generated Monza world along the paper's route
+  // (issue 25: the default run's clutter); issue 20's 500 Hz holds there too.
+  const auto geo_world = counter(s, "BM_GeometricWorld", "frame_hz");
+  k.add(v,
+        target(fig("geometric_world_hz", "Hz", "geometric, Monza world frames"), 500.0, false,
+               geo_world),
+        geo_world);
+  k.add(v, fig("geometric_lshape_world_hz", "Hz", "geometric + L-shape, Monza world frames"),
+        counter(s, "BM_GeometricLShapeWorld", "frame_hz"));
 }
 
 // Whole-frame wall time per variant, grid, backend and precision (bench/fcnn_bench.cpp's

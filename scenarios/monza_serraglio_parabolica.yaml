@@ -46,19 +46,21 @@ vehicles:
 # 1.8 m up) over the ego's centre (Sec. V).
 sensors:
   lidar: {model: vlp16, rotation_hz: 10, return_mode: strongest}
-# fcnn: the project's trained compact model (docs/models.md), at the grid it was trained on, with
-# the amodal box and the thresholds chosen on the val split of datasets/fcnn_train.yaml; flat
-# clusters (road returns under 0.2 m high) dropped (docs/models.md). Both FCNNs run with
-# `precision: auto`: bf16 on a CPU with AVX512_BF16 (held-out recall within 1 point of fp32,
-# docs/models.md), fp32 elsewhere, so this run's FCNN outputs differ between the two kinds of
-# CPU and are reproducible on each (docs/fcnn.md, "Inference backends"; issue 20).
+# fcnn: the bench-trained FCNN at the paper's input (Apollo cnnseg, 672 x 672 cells over +-70 m,
+# 6 channels; issue 19 item 3): models/fcnn672.onnx, fine-tuned on the bench's own VLP-16 views
+# (rear-only ones included) from the 64-beam park-world recipe, with the amodal box and the
+# thresholds chosen on its val split (docs/models.md, "fcnn672"); flat clusters (road returns
+# under 0.2 m high) dropped. Both FCNNs run with `precision: auto`: bf16 on a CPU with
+# AVX512_BF16 (held-out recall within 1 point of fp32, docs/models.md), fp32 elsewhere, so this
+# run's FCNN outputs differ between the two kinds of CPU and are reproducible on each
+# (docs/fcnn.md, "Inference backends"; issue 20).
 detectors:
   - geometric
   - geometric_lshape
   - name: fcnn
-    params: {model: ../models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40,
-             box: amodal, objectness_thresh: 0.5, confidence_thresh: 0.5,
-             min_height_m: 0.2, precision: auto}
+    params: {model: ../models/fcnn672.onnx, variant: compact, grid: 672, range_m: 70,
+             channels: 6, box: amodal, objectness_thresh: 0.9, confidence_thresh: 0.1,
+             min_points: 3, min_height_m: 0.2, precision: auto}
 # fcnn_apollo: the paper's FCNN configuration (Apollo cnnseg input, 672 x 672 cells over +-70 m,
 # 6 channels), trained as the paper says Apollo's was: 64-beam frames of vehicles mostly seen as
 # L-shapes, never 16 beams, never this route (docs/models.md, "fcnn_apollo"; issue 19).

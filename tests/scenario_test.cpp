@@ -138,8 +138,14 @@ TEST(Scenario, ModelPathResolvesOnceFromARelativeScenarioPath) {
         lb::load_scenario_file("scenarios/monza_serraglio_parabolica.yaml");
     fs::current_path(cwd);
     ASSERT_EQ(c.detectors.size(), 4u);
-    EXPECT_EQ(c.detectors[2].params.at("model"), "models/fcnn_compact.onnx");
+    EXPECT_EQ(c.detectors[2].params.at("model"), "models/fcnn672.onnx");
     EXPECT_EQ(c.detectors[3].params.at("model"), "models/fcnn_apollo.onnx");
+    // Every FCNN of the paper's run at the paper's input (issue 19 item 3).
+    for (const std::size_t i : {std::size_t(2), std::size_t(3)}) {
+      EXPECT_EQ(c.detectors[i].params.at("grid"), "672") << c.detectors[i].name;
+      EXPECT_EQ(c.detectors[i].params.at("range_m"), "70") << c.detectors[i].name;
+      EXPECT_EQ(c.detectors[i].params.at("channels"), "6") << c.detectors[i].name;
+    }
     EXPECT_TRUE(c.paper_findings);  // evaluation.paper_findings: the paper's run only
     EXPECT_FALSE(
         lb::load_scenario_file(kSrc + "/scenarios/monza_inline_following.yaml").paper_findings);

@@ -6,7 +6,7 @@
 // it, the issue's target recall of 0.9. Each model runs on the default backend (oneDNN, fp32),
 // on OpenCV DNN, and in bf16 (the card's bf16 figures; skipped on CPUs without AVX512_BF16).
 // fcnn_apollo (issue 19) is checked on the first frames of its own held-out sets at 64 and 16
-// beams.
+// beams, and fcnn672 (the default run's `fcnn`) on the first frames of its own.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -90,37 +90,37 @@ INSTANTIATE_TEST_SUITE_P(
                                   "fcnn_full_bf16"}),
     [](const ::testing::TestParamInfo<CardFigures>& i) { return i.param.name; });
 
-// fcnn_apollo (docs/models.md, "fcnn_apollo"): the first kApolloFrames frames of its two
-// held-out sets (the 64-beam one and the same scenes at 16 beams; a split's first frames do not
-// depend on its frame count), scored as the card says; the card gives these subsets' counts.
+// The 672-cell models (docs/models.md: "fcnn_apollo", "fcnn_apollo16", "fcnn672"): the first
+// kApolloFrames frames of their held-out sets (a split's first frames do not depend on its
+// frame count), scored as each card says; the cards give these subsets' counts.
 struct ApolloCard {
-  std::string detector;  // the registered entry, whose model is models/<detector>.onnx
-  std::string set;       // datasets/fcnn_apollo_<set>.yaml
+  std::string detector;  // the registered entry run; its results key
+  std::string model;     // under models/
+  std::string set;       // datasets/<set>.yaml
+  std::string params;    // --param list; "" where the entry's defaults are the card's
   int true_positives;    // centre within 1 m
   int vehicles;          // labelled vehicles with a point in those frames
+  std::string name;      // test name
 };
 constexpr int kApolloFrames = 10;
-void PrintTo(const ApolloCard& c, std::ostream* os) { *os << c.detector << " " << c.set; }
+void PrintTo(const ApolloCard& c, std::ostream* os) { *os << c.name; }
 
 class ShippedApollo : public ::testing::TestWithParam<ApolloCard> {};
 
 TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
   const ApolloCard& card = GetParam();
-  const fs::path model = fs::path(kSrc) / "models" / (card.detector + ".onnx");
+  const fs::path model = fs::path(kSrc) / "models" / card.model;
   ASSERT_TRUE(fs::exists(model)) << model;
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
   if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
-  const fs::path dir = kDir / (card.detector + "_" + card.set), data = dir / "eval",
-                 out = dir / "detect";
+  const fs::path dir = kDir / card.name, data = dir / "eval", out = dir / "detect";
   fs::remove_all(dir);
-  lb::DatasetConfig c =
-      lb::load_dataset_config(kSrc + "/datasets/fcnn_apollo_" + card.set + ".yaml");
+  lb::DatasetConfig c = lb::load_dataset_config(kSrc + "/datasets/" + card.set + ".yaml");
   c.splits.at(0).scenes = kApolloFrames;
   lb::generate_dataset(c, data, false);
-  // The registered entry: its defaults are the card's configuration.
   const std::string cmd = bin + " detect " + (data / "training" / "velodyne").string() + " --out " +
                           out.string() + " --detector " + card.detector +
-                          " --param model=" + model.string() + " --labels " +
+                          " --param model=" + model.string() + " " + card.params + " --labels " +
                           (data / "training" / "label_2").string() + " --calib " +
                           (data / "training" / "calib").string() + " --camera-fov 0 > " +
                           (dir / "log.txt").string() + " 2>&1";
@@ -133,18 +133,24 @@ TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Card, ShippedApollo,
-                         // In the park world of issue 25 (fcnn_apollo: 32 at 16 beams before it).
-                         // fcnn_apollo16 (docs/models.md, "fcnn_apollo16"): the same subsets.
-                         ::testing::Values(ApolloCard{"fcnn_apollo", "eval", 29, 48},
-                                           ApolloCard{"fcnn_apollo", "eval16", 34, 47},
-                                           ApolloCard{"fcnn_apollo16", "eval", 20, 48},
-                                           ApolloCard{"fcnn_apollo16", "eval16", 14, 47}),
-                         [](const ::testing::TestParamInfo<ApolloCard>& i) {
-                           return (i.param.detector == "fcnn_apollo" ? std::string("")
-                                                                     : std::string("apollo16_")) +
-                                  (i.param.set == "eval" ? std::string("beams64")
-                                                         : std::string("beams16"));
-                         });
+// fcnn672 runs as the default scenario's `fcnn` entry, with its card's parameters.
+const std::string kFcnn672 =
+    "--param grid=672 --param range_m=70 --param channels=6 --param box=amodal "
+    "--param objectness_thresh=0.9 --param confidence_thresh=0.1 --param min_points=3";
+
+INSTANTIATE_TEST_SUITE_P(
+    Card, ShippedApollo,
+    // In the park world of issue 25 (fcnn_apollo: 32 at 16 beams before it).
+    ::testing::Values(
+        ApolloCard{"fcnn_apollo", "fcnn_apollo.onnx", "fcnn_apollo_eval", "", 29, 48, "beams64"},
+        ApolloCard{"fcnn_apollo", "fcnn_apollo.onnx", "fcnn_apollo_eval16", "", 34, 47,
+                   "beams16"},
+        ApolloCard{"fcnn_apollo16", "fcnn_apollo16.onnx", "fcnn_apollo_eval", "", 20, 48,
+                   "apollo16_beams64"},
+        ApolloCard{"fcnn_apollo16", "fcnn_apollo16.onnx", "fcnn_apollo_eval16", "", 14, 47,
+                   "apollo16_beams16"},
+        ApolloCard{"fcnn", "fcnn672.onnx", "fcnn672_eval", kFcnn672, 31, 40,
+                   "fcnn672"}),
+    [](const ::testing::TestParamInfo<ApolloCard>& i) { return i.param.name; });
 
 }  // namespace

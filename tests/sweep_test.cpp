@@ -167,7 +167,7 @@ TEST(Study, RelativePathsBecomeAbsolute) {
   const YAML::Node doc = YAML::Load(lb::study_point_scenario(s, 0));
   EXPECT_EQ(doc["track"].as<std::string>(), kSrc + "/sim/tracks/monza.yaml");
   EXPECT_EQ(doc["detectors"][2]["params"]["model"].as<std::string>(),
-            kSrc + "/models/fcnn_compact.onnx");
+            kSrc + "/models/fcnn672.onnx");
   EXPECT_EQ(doc["detectors"][0].as<std::string>(), "geometric");
 }
 

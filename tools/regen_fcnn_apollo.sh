@@ -10,32 +10,46 @@
 # config, the train and val sets derived from datasets/fcnn_apollo_{train,val}.yaml with only
 # `lidar.model` changed; the same two held-out sets.
 # MODEL=PATH writes the model elsewhere (default models/fcnn_apollo.onnx, fcnn_apollo16.onnx).
+# DATA=NAME trains on datasets/NAME_{train,val}.yaml and scores every datasets/NAME_eval*.yaml
+# instead (default fcnn_apollo); DATA=fcnn672 with STEPS1 2000 and STEPS 4000 is the recipe of
+# models/fcnn672.onnx, the bench-trained FCNN at the paper's input (docs/models.md, "fcnn672").
+# SENSOR applies to DATA=fcnn_apollo only; the default model is models/NAME.onnx.
+# INIT=CKPT starts from that checkpoint's weights (train_fcnn.py --init-from: fine-tuning, a
+# fresh optimiser at step 0); with STEPS1 0 the whole budget is the second phase's schedule.
 # Usage: [SENSOR=hdl64e|vlp16] [MODEL=PATH] tools/regen_fcnn_apollo.sh [WORK_DIR] [STEPS1]
 #   [STEPS] [THREADS]
 #   (needs python3-torch, python3-numpy; phase 1 to STEPS1 (1400), phase 2 to STEPS (2400);
 #   THREADS default 1; WORK_DIR default out/fcnn_apollo, out/fcnn_apollo16 for vlp16)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+data="${DATA:-fcnn_apollo}"
 sensor="${SENSOR:-hdl64e}"
+[ -f "$root/datasets/${data}_train.yaml" ] && [ -f "$root/datasets/${data}_val.yaml" ] ||
+  { echo "regen_fcnn_apollo.sh: DATA '$data': no datasets/${data}_train.yaml and _val.yaml" >&2; exit 2; }
+[ "$data" = fcnn_apollo ] || [ "$sensor" = hdl64e ] ||
+  { echo "regen_fcnn_apollo.sh: SENSOR applies to DATA=fcnn_apollo only" >&2; exit 2; }
 case "$sensor" in
   hdl64e) suffix="" ;;
   vlp16) suffix="16" ;;
   *) echo "regen_fcnn_apollo.sh: SENSOR '$sensor': valid choices are hdl64e, vlp16" >&2; exit 2 ;;
 esac
-work="${1:-$root/out/fcnn_apollo$suffix}"
+work="${1:-$root/out/$data$suffix}"
 steps1="${2:-1400}"
 steps="${3:-2400}"
 threads="${4:-1}"
 bin="${LIDARBENCH:-$root/build/bin/lidarbench}"
 py="${LB_PYTHON:-/usr/bin/python3}"
-model="${MODEL:-$root/models/fcnn_apollo$suffix.onnx}"
+model="${MODEL:-$root/models/$data$suffix.onnx}"
+ckpt="$work/${data#fcnn_}$suffix.pt"  # apollo.pt, apollo16.pt, fcnn672.pt
+heldout=()
+for f in "$root/datasets/${data}"_eval*.yaml; do heldout+=("$(basename "$f" .yaml | sed "s/^${data}_//")"); done
 mkdir -p "$work"
 # config SET: the dataset config of SET. The held-out sets are the same for both sensors; the
 # train and val sets of another sensor are the 64-beam ones with the one line `lidar.model`
 # replaced (checked: exactly one line differs), so nothing but the sensor can change.
 config() {
-  local src="$root/datasets/fcnn_apollo_$1.yaml"
-  if [ "$sensor" = hdl64e ] || [ "$1" = eval ] || [ "$1" = eval16 ]; then
+  local src="$root/datasets/${data}_$1.yaml"
+  if [ "$sensor" = hdl64e ] || { [ "$1" != train ] && [ "$1" != val ]; }; then
     echo "$src"
     return
   fi
@@ -46,7 +60,7 @@ config() {
     { echo "regen_fcnn_apollo.sh: $src: expected one 'model: hdl64e' line under lidar" >&2; exit 2; }
   echo "$dst"
 }
-for set in train val eval eval16; do
+for set in train val "${heldout[@]}"; do
   [ -d "$work/$set/training/velodyne" ] && continue
   cfg="$(config "$set")"
   "$bin" dataset --config "$cfg" --out "$work/$set"
@@ -56,8 +70,9 @@ done
 # crops around an object cell; phase 1 to STEPS1 with the rate decayed linearly 2e-3 -> 5e-5,
 # phase 2 to STEPS at 5e-4 -> 2e-5. The frames are read through memory maps (25 MB each).
 train=("$py" "$root/tools/train_fcnn.py" --data "$work/train" --variant compact --batch 4 \
-  --crop 128 --seed 1 --threads "$threads" --mmap --checkpoint "$work/apollo$suffix.pt" --save-every 25 \
+  --crop 128 --seed 1 --threads "$threads" --mmap --checkpoint "$ckpt" --save-every 25 \
   --flip --offset-weight 2 --object-crops 0.5)
+[ -z "${INIT:-}" ] || train+=(--init-from "$INIT")
 "${train[@]}" --steps "$steps1" --lr 2e-3 --lr-end 5e-5
 "${train[@]}" --steps "$steps" --lr 5e-4 --lr-end 2e-5 --decay-from "$steps1" --onnx "$model"
 
@@ -95,12 +110,12 @@ for obj in 0.5 0.7 0.9; do
   done
 done
 echo "chosen on val: objectness ${best% *} confidence ${best#* }"
-for set in eval eval16; do
+for set in "${heldout[@]}"; do
   read -r f1 rec prec tp fn < <(score "$set" ${best% *} ${best#* })
   echo "held-out $set: f1 $f1 recall $rec precision $prec ($tp of $((tp + fn))): $work/detect_${set}_${best% *}_${best#* }/results.json"
 done
 # The held-out vehicles by view: end-on (one face) against oblique (an L-shape).
-for set in eval eval16; do
+for set in "${heldout[@]}"; do
   echo "held-out $set by view:"
   "$py" "$root/tools/fcnn_views.py" "$work/$set" "$work/detect_${set}_${best% *}_${best#* }"
 done

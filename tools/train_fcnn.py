@@ -216,6 +216,9 @@ def main():
     p.add_argument("--offset-weight", type=float, default=1.0, help="weight of the offset loss")
     p.add_argument("--object-crops", type=float, default=0.0,
                    help="fraction of crops drawn around a random object cell (0: all uniform)")
+    p.add_argument("--init-from",
+                   help="checkpoint of the same variant and channels: start from its weights "
+                        "with a fresh optimiser at step 0 (fine-tuning); ignored on resume")
     p.add_argument("--widen-from",
                    help="compact checkpoint: start --variant full from its widened copy")
     p.add_argument("--seed", type=int, default=1)
@@ -255,6 +258,11 @@ def main():
         compact.load_state_dict(torch.load(a.widen_from)["model"])
         model = widen_to_full(compact, rng)
         print("widened", a.widen_from)
+    if a.init_from and not (a.checkpoint and os.path.exists(a.checkpoint)):
+        if a.widen_from:
+            sys.exit("--init-from and --widen-from exclude each other")
+        model.load_state_dict(torch.load(a.init_from)["model"])
+        print("initialised from", a.init_from)
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)
     step = 0
     if a.checkpoint and os.path.exists(a.checkpoint):

@@ -420,6 +420,7 @@ TEST(FcnnDetector, ApolloEntryHasTheModelCardsDefaults) {
   if (fs::exists(shipped)) {
     const auto det = lb::detector_registry().create("fcnn_apollo", {{"model", shipped.string()}});
     EXPECT_EQ(det->name(), "fcnn_apollo");
+    EXPECT_FALSE(det->carries_state());  // each frame on its own
     EXPECT_EQ(lb::detector_registry().create("fcnn", {{"model", shipped.string()}})->name(),
               "fcnn");
   }

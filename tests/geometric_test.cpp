@@ -136,6 +136,16 @@ TEST(GeometricDegenerate, EmptyCloudGivesNothing) {
   }
 }
 
+// A resumed run replays a detector that carries state (detection_stage.cpp): the geometric
+// detectors do exactly when they track.
+TEST(GeometricDetector, CarriesStateOnlyWhenTracking) {
+  for (const char* name : {"geometric", "geometric_lshape"}) {
+    EXPECT_TRUE(detector_registry().create(name, {})->carries_state()) << name;
+    EXPECT_FALSE(detector_registry().create(name, {{"tracking", "false"}})->carries_state())
+        << name;
+  }
+}
+
 TEST(GeometricDegenerate, GroundOnlyGivesNothing) {
   test::SyntheticScene scene;
   const LidarFrame f = test::cast_vlp16(scene);

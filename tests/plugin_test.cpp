@@ -76,6 +76,7 @@ TEST(Plugin, ExamplePluginDetectsBlocks) {
   auto det = lb::load_detector_plugin(kPlugin, "mine", {{"cell_m", "0.5"}, {"min_points", "10"}});
   ASSERT_TRUE(det);
   EXPECT_EQ(det->name(), "mine");
+  EXPECT_FALSE(det->carries_state());  // the plugin's own answer, through the loader's wrapper
   const lb::DetectionResult r = det->detect(frame_with_blocks({{10.0, -0.7}, {-8.0, 5.0}}));
   ASSERT_EQ(r.obstacles.size(), 2u);
   std::vector<lb::Obstacle> obs = r.obstacles;
@@ -151,8 +152,8 @@ TEST(Plugin, LibraryWithoutEntryPointsIsAnError) {
 TEST(Plugin, AbiMismatchIsAnError) {
   REQUIRE_PLUGINS();
   EXPECT_EQ(load_error(kBadAbi), "detector plugin '" + kBadAbi +
-                                     "': built for plugin ABI version 1002, this lidarbench needs "
-                                     "version 2 (rebuild the plugin)");
+                                     "': built for plugin ABI version 1003, this lidarbench needs "
+                                     "version 3 (rebuild the plugin)");
 }
 
 // `plugin: liblb_example_plugin.so` (a bare relative name) is a file of the current directory,

@@ -69,6 +69,7 @@ class PluginDetector : public Detector {
   DetectionResult detect(const LidarFrame& frame) override { return inner_->detect(frame); }
   void reset() override { inner_->reset(); }
   std::string name() const override { return name_; }
+  bool carries_state() const override { return inner_->carries_state(); }
 
  private:
   PluginLibrary lib_;  // declared first: destroyed after inner_ is released

@@ -112,6 +112,8 @@ class HeightGridDetector : public lb::Detector {
     return out;
   }
   std::string name() const override { return "height_grid"; }
+  // Each frame on its own (no tracker): a resumed run need not replay it.
+  bool carries_state() const override { return false; }
 
  private:
   std::int32_t cell_of(double v) const {

@@ -53,17 +53,6 @@ nlohmann::json obstacle_json(std::uint64_t frame, double t_s, const Obstacle& o)
 
 }  // namespace
 
-bool detector_carries_state(const DetectorSpec& spec) {
-  if (!spec.plugin.empty()) return true;
-  if (spec.name == "fcnn" || spec.name == "fcnn_apollo" || spec.name == "fcnn_apollo16")
-    return false;
-  if (spec.name == "geometric" || spec.name == "geometric_lshape") {
-    const auto it = spec.params.find("tracking");
-    return it == spec.params.end() || it->second != "false";
-  }
-  return true;
-}
-
 DetectionStage::DetectionStage(const ScenarioConfig& cfg, const Track& track,
                                const std::filesystem::path& run_dir, RestoredCheckpoint restored,
                                std::size_t checkpoint_frames, bool parallel)
@@ -78,14 +67,16 @@ DetectionStage::DetectionStage(const ScenarioConfig& cfg, const Track& track,
   timings_->stream() << "frame,detector,stage,ms\n";
   if (!cfg.detectors.empty()) std::filesystem::create_directories(dir_ / "detections");
   for (const DetectorSpec& d : cfg.detectors) {
-    Entry e{d.name,
-            detector_carries_state(d),
-            d.plugin.empty() ? detector_registry().create(d.name, d.params)
-                             : load_detector_plugin(d.plugin, d.name, d.params),
-            std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl")),
-            {},
-            detector_carries_state(d)};
-    detectors_.push_back(std::move(e));
+    // Whether it carries state from frame to frame (a resume replays it; its ids are track
+    // ids) is the detector's own answer (Detector::carries_state).
+    std::unique_ptr<Detector> det = d.plugin.empty()
+                                        ? detector_registry().create(d.name, d.params)
+                                        : load_detector_plugin(d.plugin, d.name, d.params);
+    const bool stateful = det->carries_state();
+    detectors_.push_back(
+        {d.name, stateful, std::move(det),
+         std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl")), {},
+         stateful});
   }
   if (checkpoint_frames > 0 && !detectors_.empty())
     checkpoint_ = std::make_unique<CheckpointWriter>(dir_, checkpoint_frames);

@@ -23,12 +23,6 @@
 
 namespace lb {
 
-// True when the detector may carry state from frame to frame, so that a resumed run must
-// replay it on the frames already checkpointed (their outputs still come from the
-// checkpoint). Built-in: fcnn is stateless, geometric* are stateless with `tracking: false`;
-// plugins are assumed stateful.
-bool detector_carries_state(const DetectorSpec& spec);
-
 class DetectionStage {
  public:
   // `restored`: the detector outputs of frames 0..n-1 from an earlier attempt (empty for a

@@ -18,6 +18,10 @@ class Detector {
   virtual DetectionResult detect(const LidarFrame& frame) = 0;
   virtual void reset() {}
   virtual std::string name() const = 0;
+  // True when detect() depends on earlier frames (a tracker), so that a resumed run replays
+  // the checkpointed frames through it and its obstacle ids are track ids. The default is the
+  // safe answer for a detector that does not say.
+  virtual bool carries_state() const { return true; }
 };
 
 // Detector parameters arrive as a flat string map (key -> YAML scalar text) so the registry

@@ -17,6 +17,7 @@ class FcnnDetector : public Detector {
   FcnnDetector(const FcnnConfig& config, FcnnNet net);
   DetectionResult detect(const LidarFrame& frame) override;
   std::string name() const override { return config_.name; }
+  bool carries_state() const override { return false; }  // each frame on its own
   const FcnnConfig& config() const { return config_; }
 
  private:

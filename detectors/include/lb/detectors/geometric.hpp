@@ -78,6 +78,7 @@ class GeometricDetector : public Detector {
   DetectionResult detect(const LidarFrame& frame) override;
   void reset() override;
   std::string name() const override;
+  bool carries_state() const override { return config_.tracking; }
   const GeometricConfig& config() const { return config_; }
 
  private:

@@ -27,7 +27,7 @@
 #include <string>
 
 // Bump on any layout change of Detector, DetectorParams, LidarFrame, DetectionResult, Obstacle.
-#define LB_PLUGIN_ABI_VERSION 2  // 2: LidarPoint::object_id
+#define LB_PLUGIN_ABI_VERSION 3  // 2: LidarPoint::object_id; 3: Detector::carries_state
 
 #define LB_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
 

@@ -1,11 +1,15 @@
 // Frame time of the geometric detectors per stage on analytic VLP-16 frames of a van scene and
 // on ray-cast VLP-16 frames of the generated Monza world along the paper's route (the default
-// run's clutter: park, fences, buildings; issue 25), side by side with a PCL baseline in the style of Autoware's euclidean_cluster (voxel grid,
-// RANSAC ground plane, pcl::EuclideanClusterExtraction) tuned to find the same vans.
+// run's clutter: park, fences, buildings; issue 25), side by side with a PCL baseline in the style
+// of Autoware's euclidean_cluster (voxel grid, RANSAC ground plane,
+// pcl::EuclideanClusterExtraction) tuned to find the same vans.
+//
 // Run on one core: taskset -c 0 build/bin/geometric_bench
+//
 // Instruction counts, repeatable on a loaded machine: the *Fixed benchmarks run exactly the ten
-// frames once (BM_GeometricWorldFixed: the ten world frames), e.g. valgrind --tool=callgrind --toggle-collect='lb::GeometricDetector::detect*'
-// build/bin/geometric_bench --benchmark_filter=BM_GeometricFixed (docs/performance.md).
+// frames once (BM_GeometricWorldFixed: the ten world frames), e.g.
+//   valgrind --tool=callgrind --toggle-collect='lb::GeometricDetector::detect*'
+//     build/bin/geometric_bench --benchmark_filter=BM_GeometricFixed (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include <pcl/ModelCoefficients.h>
@@ -82,8 +86,8 @@ const std::vector<lb::LidarFrame>& world_frames() {
 void run_geometric(benchmark::State& state, bool lshape, bool world = false) {
   lb::DetectorParams params;
   if (world) params["output_unconfirmed"] = "true";
-  auto det = lshape ? lb::make_geometric_lshape_detector(params)
-                    : lb::make_geometric_detector(params);
+  auto det =
+      lshape ? lb::make_geometric_lshape_detector(params) : lb::make_geometric_detector(params);
   const std::vector<lb::LidarFrame>& fs = world ? world_frames() : frames();
   std::map<std::string, double> stage_ms;
   std::size_t n = 0, obstacles = 0, points = 0;

@@ -143,14 +143,12 @@ INSTANTIATE_TEST_SUITE_P(
     // In the park world of issue 25 (fcnn_apollo: 32 at 16 beams before it).
     ::testing::Values(
         ApolloCard{"fcnn_apollo", "fcnn_apollo.onnx", "fcnn_apollo_eval", "", 29, 48, "beams64"},
-        ApolloCard{"fcnn_apollo", "fcnn_apollo.onnx", "fcnn_apollo_eval16", "", 34, 47,
-                   "beams16"},
+        ApolloCard{"fcnn_apollo", "fcnn_apollo.onnx", "fcnn_apollo_eval16", "", 34, 47, "beams16"},
         ApolloCard{"fcnn_apollo16", "fcnn_apollo16.onnx", "fcnn_apollo_eval", "", 20, 48,
                    "apollo16_beams64"},
         ApolloCard{"fcnn_apollo16", "fcnn_apollo16.onnx", "fcnn_apollo_eval16", "", 14, 47,
                    "apollo16_beams16"},
-        ApolloCard{"fcnn", "fcnn672.onnx", "fcnn672_eval", kFcnn672, 31, 40,
-                   "fcnn672"}),
+        ApolloCard{"fcnn", "fcnn672.onnx", "fcnn672_eval", kFcnn672, 31, 40, "fcnn672"}),
     [](const ::testing::TestParamInfo<ApolloCard>& i) { return i.param.name; });
 
 }  // namespace

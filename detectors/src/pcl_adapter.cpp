@@ -69,7 +69,9 @@ class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
         below = std::nextafter(below, -std::numeric_limits<float>::infinity());
     }
     float distance(float x, float y, float z) const { return (a * x + c * z) + (b * y + d); }
-    bool operator()(float x, float y, float z) const { return std::abs(distance(x, y, z)) <= below; }
+    bool operator()(float x, float y, float z) const {
+      return std::abs(distance(x, y, z)) <= below;
+    }
   };
 
   std::vector<float> x_, y_, z_;  // the subset's coordinates, in the subset's order

@@ -74,9 +74,11 @@ DetectionStage::DetectionStage(const ScenarioConfig& cfg, const Track& track,
                                         : load_detector_plugin(d.plugin, d.name, d.params);
     const bool stateful = det->carries_state();
     detectors_.push_back(
-        {d.name, stateful, std::move(det),
-         std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl")), {},
-         stateful});
+        {d.name,
+         stateful,
+         std::move(det),
+         std::make_unique<AtomicOfstream>(dir_ / "detections" / (d.name + ".jsonl")),
+         {}});
   }
   if (checkpoint_frames > 0 && !detectors_.empty())
     checkpoint_ = std::make_unique<CheckpointWriter>(dir_, checkpoint_frames);
@@ -210,7 +212,7 @@ void DetectionStage::complete(InFlight& f) {
     eval::DetectorFrame& d = f.results[i];
     detector_wall_s_[e.name] += f.wall_s[i];
     record(e, frame, d);
-    d.track_ids = e.track_ids;
+    d.track_ids = e.stateful;
     ef.detections[e.name] = std::move(d);
   }
   if (static_gt_) ef.static_gt = static_gt_->visible(frame);

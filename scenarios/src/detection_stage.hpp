@@ -67,11 +67,11 @@ class DetectionStage {
  private:
   struct Entry {
     std::string name;
-    bool stateful = true;
+    bool stateful = true;  // carries state (Detector::carries_state): replayed on resume, and
+                           // its obstacle ids are track ids (tracking metrics)
     std::unique_ptr<Detector> detector;
     std::unique_ptr<AtomicOfstream> jsonl;
     std::vector<std::uint64_t> failed_indices;
-    bool track_ids = false;  // its obstacle ids are track ids (tracking metrics)
   };
   // A frame between its detectors and its evaluation.
   struct InFlight {

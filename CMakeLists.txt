@@ -19,21 +19,32 @@ include(cmake/ProjectOptions.cmake)
 # One static library per folder, linked one way:
 #   core <- sim <- sensors ; core <- detectors ; core <- eval ; all <- scenarios <- apps
 lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
-lb_add_library(lb_sim sim lb_core embree lb::geographiclib lb::libsumo)
+lb_add_library(lb_sim sim lb_core)
+# Embree, GeographicLib and libsumo stay behind sim's own sources (ray_scene_impl.hpp, geo.cpp,
+# sumo_adapter.cpp): none of their headers is in a public one.
+target_link_libraries(lb_sim PRIVATE embree lb::geographiclib lb::libsumo)
 target_compile_definitions(lb_sim PRIVATE
   LB_NETCONVERT="${NETCONVERT_EXECUTABLE}" LB_SUMO="${SUMO_EXECUTABLE}")
-lb_add_library(lb_sensors sensors lb_sim lb::pcl lb::geographiclib Boost::headers)
-target_link_libraries(lb_sensors PRIVATE lb::zstd lb::lz4)  # MCAP chunks: mcap_compression.cpp
-lb_add_library(lb_detectors detectors lb_core lb::pcl lb::opencv)
+lb_add_library(lb_sensors sensors lb_sim)
+# PCL (pcl_adapter.cpp), GeographicLib (NMEA positions), Boost.Random (the range noise) and
+# the MCAP chunk codecs (mcap_compression.cpp): private to sensors' sources.
+target_link_libraries(lb_sensors PRIVATE lb::pcl lb::geographiclib Boost::headers lb::zstd
+  lb::lz4)
+lb_add_library(lb_detectors detectors lb_core)
+# PCL and OpenCV only behind detectors' adapters (pcl_adapter.cpp, opencv_adapter.cpp,
+# fcnn/dnn_adapter.cpp).
+target_link_libraries(lb_detectors PRIVATE lb::pcl lb::opencv)
 target_link_libraries(lb_detectors PUBLIC ${CMAKE_DL_LIBS})  # detector plugins (dlopen)
 # oneDNN and OpenMP only inside detectors/src/fcnn/onednn_adapter.cpp.
 target_link_libraries(lb_detectors PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
 # The shipped models' folder (models/) for detectors' default model files (fcnn/params.cpp).
 target_compile_definitions(lb_detectors PRIVATE LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-lb_add_library(lb_eval eval lb_core Boost::headers)
+lb_add_library(lb_eval eval lb_core)
+target_link_libraries(lb_eval PRIVATE Boost::headers)  # Boost.Graph's matching (tracking.cpp)
 lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
+target_link_libraries(lb_scenarios PRIVATE lb::opencv)  # camera images (dataset_camera.cpp)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(lidarbench ${app_srcs})

@@ -4,3 +4,5 @@ foreach(src ${bench_srcs})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE lb_scenarios benchmark::benchmark lb_warnings)
 endforeach()
+# The geometric benchmark's baseline is PCL's own pipeline.
+target_link_libraries(geometric_bench PRIVATE lb::pcl)

@@ -54,9 +54,9 @@ const std::vector<lb::LidarFrame>& frames() {
 // behind: the frames the default run's detectors see, in the world they see them.
 const std::vector<lb::LidarFrame>& world_frames() {
   static const std::vector<lb::LidarFrame> f = [] {
-    auto device = std::make_shared<lb::EmbreeDevice>();
+    auto device = std::make_shared<lb::RayDevice>();
     const lb::Track track = lb::load_track("monza");
-    lb::EmbreeScene scene(device, lb::build_world_mesh(track), {});
+    lb::RayScene scene(device, lb::build_world_mesh(track), {});
     lb::TriangleMesh van, car;
     van.add_box({-2.5f, -1.0f, 0.0f}, {2.5f, 1.0f, 2.5f}, lb::Material::kVehicleBody);
     car.add_box({-2.2f, -0.9f, 0.0f}, {2.2f, 0.9f, 1.5f}, lb::Material::kVehicleBody);

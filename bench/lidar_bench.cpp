@@ -16,13 +16,13 @@
 namespace {
 
 struct Fixture {
-  std::shared_ptr<lb::EmbreeDevice> device = std::make_shared<lb::EmbreeDevice>();
+  std::shared_ptr<lb::RayDevice> device = std::make_shared<lb::RayDevice>();
   lb::Track track = lb::load_track("monza");
-  std::unique_ptr<lb::EmbreeScene> scene;
+  std::unique_ptr<lb::RayScene> scene;
   lb::Pose T_start, T_end;
 
-  explicit Fixture(lb::EmbreeSceneOptions options = {}) {
-    scene = std::make_unique<lb::EmbreeScene>(device, lb::build_world_mesh(track), options);
+  explicit Fixture(lb::RaySceneOptions options = {}) {
+    scene = std::make_unique<lb::RayScene>(device, lb::build_world_mesh(track), options);
     lb::TriangleMesh van;
     van.add_box({-2.5f, -1.0f, 0.0f}, {2.5f, 1.0f, 2.5f}, lb::Material::kVehicleBody);
     const double s0 = 300.0;  // on the main straight
@@ -43,19 +43,36 @@ struct Fixture {
   }
 };
 
+// FNV-1a over the points' fields (not their padding bytes).
+std::uint32_t points_fnv32(const std::vector<lb::LidarPoint>& points) {
+  std::uint32_t h = 2166136261u;
+  const auto add = [&h](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i)
+      h = (h ^ static_cast<const unsigned char*>(p)[i]) * 16777619u;
+  };
+  for (const lb::LidarPoint& p : points) {
+    add(&p.x, sizeof p.x), add(&p.y, sizeof p.y), add(&p.z, sizeof p.z);
+    add(&p.intensity, sizeof p.intensity), add(&p.time_s, sizeof p.time_s);
+    add(&p.ring, sizeof p.ring), add(&p.return_index, sizeof p.return_index);
+    add(&p.material, sizeof p.material), add(&p.actor_id, sizeof p.actor_id);
+    add(&p.object_id, sizeof p.object_id);
+  }
+  return h;
+}
+
 enum class Variant { kDefault, kCombined, kNotRobust };
 
 Fixture& fixture(Variant v) {
   static Fixture split;
   if (v == Variant::kDefault) return split;
   static Fixture combined([] {
-    lb::EmbreeSceneOptions o;
+    lb::RaySceneOptions o;
     o.layout = lb::SceneLayout::kCombined;
     return o;
   }());
   if (v == Variant::kCombined) return combined;
   static Fixture not_robust([] {
-    lb::EmbreeSceneOptions o;
+    lb::RaySceneOptions o;
     o.robust = false;
     return o;
   }());
@@ -69,12 +86,17 @@ void run_revolutions(benchmark::State& state, const Fixture& fx, const lb::Lidar
   const double rays = double(grid.end - grid.first) * cfg.spec.laser_count();
   std::uint64_t frame = 0;
   std::size_t points = 0;
+  std::uint32_t fnv = 0;
   for (auto _ : state) {
     const lb::LidarFrame f =
-        scanner.scan(*fx.scene, fx.T_start, moving ? fx.T_end : fx.T_start, 0.0, frame++);
+        scanner.scan(*fx.scene, fx.T_start, moving ? fx.T_end : fx.T_start, 0.0, frame);
     points = f.points.size();
+    if (frame++ == 0) fnv = points_fnv32(f.points);
     benchmark::DoNotOptimize(f.points.data());
   }
+  // Frame 0's points, hashed: two builds or variants that agree here made the same points
+  // (read it exactly from --benchmark_format=json).
+  state.counters["points_fnv32"] = double(fnv);
   state.counters["rays_per_s"] =
       benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["points"] = double(points);

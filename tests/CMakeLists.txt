@@ -16,3 +16,7 @@ endforeach()
 target_link_libraries(report_browser_test PRIVATE lb::opencv)
 # The PCL adapter's test runs PCL's own RANSAC beside the adapter's.
 target_link_libraries(pcl_adapter_test PRIVATE lb::pcl)
+# The dataset test reads the camera images back; the SUMO tests call libsumo themselves.
+target_link_libraries(dataset_test PRIVATE lb::opencv)
+target_link_libraries(robustness_test PRIVATE lb::libsumo)
+target_link_libraries(sumo_net_test PRIVATE lb::libsumo)

@@ -10,7 +10,7 @@
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -227,7 +227,7 @@ TEST(Camera, VisibilityCountsRaysThatReachTheActorUnblocked) {
     if (with_wall)
       wall.add_box({5.0f, -10.0f, -10.0f}, {5.1f, 10.0f, static_cast<float>(wall_top_m)},
                    lb::Material::kConcrete);
-    lb::EmbreeScene scene(std::make_shared<lb::EmbreeDevice>(), wall);
+    lb::RayScene scene(std::make_shared<lb::RayDevice>(), wall);
     lb::TriangleMesh cube;
     cube.add_box({-1, -1, -1}, {1, 1, 1}, lb::Material::kVehicleBody);
     scene.add_actor(7, cube);

@@ -5,7 +5,7 @@
 #include <lb/core/pose.hpp>
 #include <lb/detectors/geometric.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 
 #include "lidar_scenes.hpp"
@@ -15,7 +15,7 @@ namespace {
 constexpr std::uint32_t kVan = 1;
 
 lb::LidarFrame scan_van(double x, double y, double yaw_deg) {
-  lb::EmbreeScene scene(lb_test::device(), lb_test::ground());
+  lb::RayScene scene(lb_test::device(), lb_test::ground());
   scene.add_actor(kVan, lb::make_van_mesh());
   scene.set_actor_pose(kVan, lb::planar_pose(x, y, 0.0, yaw_deg * M_PI / 180.0));
   scene.commit();

@@ -121,7 +121,7 @@ TEST(LidarDrops, DrawnDropsFollowThePoissonCount) {
 // Under an empty sky every beam that returns does so from a drop: the frame's return rate is the
 // model's 1 - exp(-m), m the scanner's expected count of visible drops to the maximum range.
 TEST(LidarDrops, RainFrameReturnRateUnderAnEmptySkyIsTheModels) {
-  lb::EmbreeScene scene(device(), sky());
+  lb::RayScene scene(device(), sky());
   lb::LidarConfig cfg = quiet_config();
   const lb::LidarScanner clear(cfg);
   ASSERT_TRUE(clear.scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 0).points.empty());
@@ -144,7 +144,7 @@ TEST(LidarDrops, RainFrameReturnRateUnderAnEmptySkyIsTheModels) {
 }
 
 TEST(LidarDrops, RainZeroIsTheClearFrameAndTheSameSeedTheSameFrame) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg;  // with range noise: every draw counts
   const lb::LidarFrame clear =
       lb::LidarScanner(cfg).scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 4);
@@ -197,7 +197,7 @@ TEST(LidarDrops, RayThroughABox) {
 // Spray returns of a vehicle driving away at 25 m/s on a wet road (2.5 m in the sweep) lie only
 // inside its spray volume at their firing time; a standing vehicle throws up none.
 TEST(LidarDrops, SprayReturnsLieInsideTheVolumeBehindAMovingVehicle) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg = quiet_config();
   cfg.spec.range_resolution_m = 0.0;
   cfg.weather.wet_road = true;
@@ -227,7 +227,7 @@ TEST(LidarDrops, SprayReturnsLieInsideTheVolumeBehindAMovingVehicle) {
 // A wall behind the spray: each return through it x exp(-2 alpha L), L its path inside the
 // volume (drops too small to be seen: 0.05 mm); returns beside it unchanged.
 TEST(LidarDrops, SprayAttenuatesWhatLiesBehindItByExpMinusTwoAlphaL) {
-  lb::EmbreeScene scene(device(), wall(25.0f, 10.0f, -2.0f, 6.0f));
+  lb::RayScene scene(device(), wall(25.0f, 10.0f, -2.0f, 6.0f));
   lb::LidarConfig cfg = quiet_config();
   cfg.spec.range_resolution_m = 0.0;
   cfg.min_return_power = 1e-7;

@@ -21,7 +21,7 @@ lb::TriangleMesh ground_and_wall() {
   return m;
 }
 
-lb::LidarFrame scan(const lb::EmbreeScene& scene, const lb::LidarConfig& cfg) {
+lb::LidarFrame scan(const lb::RayScene& scene, const lb::LidarConfig& cfg) {
   const lb::LidarScanner scanner(cfg);
   return scanner.scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 3);
 }
@@ -51,7 +51,7 @@ std::map<std::pair<int, float>, lb::LidarPoint> by_beam(const lb::LidarFrame& f)
 }
 
 TEST(LidarFaults, DeadRingHasNoReturnsAndTheOtherRingsAreByteIdentical) {
-  lb::EmbreeScene scene(device(), ground_and_wall());
+  lb::RayScene scene(device(), ground_and_wall());
   lb::LidarConfig cfg = noisy_config();
   const lb::LidarFrame clear = scan(scene, cfg);
   cfg.faults.dead_rings = {3};
@@ -66,7 +66,7 @@ TEST(LidarFaults, DeadRingHasNoReturnsAndTheOtherRingsAreByteIdentical) {
 }
 
 TEST(LidarFaults, BlockedSectorHasNoReturnsInsideAcrossTheForwardDirection) {
-  lb::EmbreeScene scene(device(), ground_and_wall());
+  lb::RayScene scene(device(), ground_and_wall());
   lb::LidarConfig cfg = noisy_config();
   const lb::LidarFrame clear = scan(scene, cfg);
   cfg.faults.blocked_sector = lb::AzimuthSector{-30.0, 45.0};  // 330 -> 45 through 0
@@ -110,7 +110,7 @@ TEST(LidarFaults, DirtyWindowScalesPowerAndIntensityByTransmissionSquared) {
 
   // A wall 20 m ahead, no noise: a return is kept iff rho cos(theta) T^2 / r^2 >= P_min, with
   // cos(theta) = x / r for the wall's normal along x, and reports round(I_clear T^2).
-  lb::EmbreeScene scene(device(), wall(20.0f, 60.0f, -20.0f, 20.0f));
+  lb::RayScene scene(device(), wall(20.0f, 60.0f, -20.0f, 20.0f));
   lb::LidarConfig cfg = quiet_config();
   cfg.spec.range_resolution_m = 0.0;  // ranges as cast: the power follows from the point
   const double rho = lb::material_info(lb::Material::kConcrete).reflectivity, t = 0.7;
@@ -140,7 +140,7 @@ TEST(LidarFaults, DirtyWindowScalesPowerAndIntensityByTransmissionSquared) {
 }
 
 TEST(LidarFaults, RingGainsAreAppliedPerRing) {
-  lb::EmbreeScene scene(device(), ground_and_wall());
+  lb::RayScene scene(device(), ground_and_wall());
   lb::LidarConfig cfg = quiet_config();
   const auto clear = by_beam(scan(scene, cfg));
   for (int r = 0; r < 16; ++r) cfg.faults.ring_gain.push_back(0.5 + 0.1 * r);
@@ -168,7 +168,7 @@ TEST(LidarFaults, RandomGainsAreSeededPerUnitAndHaveTheirSigma) {
   EXPECT_NEAR(mean, 1.0, 0.003);  // 5 standard errors (0.1 / sqrt(20000) = 0.0007)
   EXPECT_NEAR(sd, 0.1, 0.003);
   // The scanner's gains are the unit's: the same in every frame.
-  lb::EmbreeScene scene(device(), ground_and_wall());
+  lb::RayScene scene(device(), ground_and_wall());
   lb::LidarConfig cfg = quiet_config();
   cfg.faults.gain_sigma = 0.2;
   const lb::LidarScanner scanner(cfg);

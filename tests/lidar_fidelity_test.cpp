@@ -63,7 +63,7 @@ lb::eval::PointStats stats_of(const std::vector<lb::LidarFrame>& frames) {
 lb::LidarFrame room_frame() {
   lb::TriangleMesh room;
   room.add_box({-2.0f, -1.5f, 0.8f}, {2.0f, 1.5f, 3.0f}, lb::Material::kConcrete);
-  lb::EmbreeScene scene(device(), room);
+  lb::RayScene scene(device(), room);
   return lb::LidarScanner(quiet_config()).scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 0);
 }
 

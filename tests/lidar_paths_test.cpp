@@ -14,12 +14,12 @@ using namespace lb_test;  // NOLINT: test helpers
 // single rays) and the scene layout change only the speed: the frames are the same, point for
 // point, with noise, dropouts, divergence sub-rays, a moving sensor and a moving van.
 TEST(LidarScanner, RayGroupingAndSceneLayoutDoNotChangeTheFrame) {
-  lb::EmbreeSceneOptions combined;
+  lb::RaySceneOptions combined;
   combined.layout = lb::SceneLayout::kCombined;
   lb::TriangleMesh world = ground();
   world.append(wall(25.0f, 50.0f, -1.0f, 4.0f));
-  lb::EmbreeScene split_scene(device(), world), combined_scene(device(), world, combined);
-  for (lb::EmbreeScene* s : {&split_scene, &combined_scene}) {
+  lb::RayScene split_scene(device(), world), combined_scene(device(), world, combined);
+  for (lb::RayScene* s : {&split_scene, &combined_scene}) {
     s->add_actor(3, van_mesh());
     s->set_actor_motion(3, lb::planar_pose(12, -3, 0, 0.3), lb::planar_pose(14, -3, 0, 0.35));
     s->commit();
@@ -39,7 +39,7 @@ TEST(LidarScanner, RayGroupingAndSceneLayoutDoNotChangeTheFrame) {
     struct Variant {
       int block;
       lb::RayPath path;
-      const lb::EmbreeScene* scene;
+      const lb::RayScene* scene;
     };
     for (const Variant& v : {Variant{1, lb::RayPath::kPacket16, &combined_scene},
                              Variant{7, lb::RayPath::kPacket16, &split_scene},

@@ -26,7 +26,7 @@ std::vector<double> ground_residuals(const lb::LidarConfig& cfg, const lb::Lidar
 }
 
 TEST(LidarReturns, NoiseMatchesItsSigma) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg;
   cfg.range_noise_sigma_m = 0.03;
   cfg.seed = 42;
@@ -42,7 +42,7 @@ TEST(LidarReturns, NoiseMatchesItsSigma) {
 }
 
 TEST(LidarReturns, DropoutRemovesItsShare) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg = quiet_config();
   const auto all = lb::LidarScanner(cfg).scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 3);
   cfg.dropout_probability = 0.3;
@@ -52,7 +52,7 @@ TEST(LidarReturns, DropoutRemovesItsShare) {
 }
 
 TEST(LidarReturns, SameSeedSamePointsAndFramesStandAlone) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg;
   cfg.dropout_probability = 0.1;
   cfg.seed = 9;
@@ -72,7 +72,7 @@ TEST(LidarReturns, SameSeedSamePointsAndFramesStandAlone) {
 }
 
 TEST(LidarReturns, PacketsAndSingleRaysAgree) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   scene.add_actor(2, van_mesh());
   scene.set_actor_motion(2, lb::planar_pose(10, 3, 0, 0.2), lb::planar_pose(11, 3, 0, 0.25));
   scene.commit();
@@ -90,7 +90,7 @@ TEST(LidarReturns, PacketsAndSingleRaysAgree) {
 TEST(LidarReturns, IntensityFromReflectivityIncidenceAndRetroreflection) {
   lb::TriangleMesh world = ground(500.0f, lb::Material::kPaint);
   world.append(wall(10.0f, 2.0f, -1.0f, 5.0f, lb::Material::kSign));
-  lb::EmbreeScene scene(device(), world);
+  lb::RayScene scene(device(), world);
   const auto f = lb::LidarScanner(quiet_config()).scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0, 0);
   int signs = 0;
   for (const auto& p : f.points) {
@@ -108,7 +108,7 @@ TEST(LidarReturns, IntensityFromReflectivityIncidenceAndRetroreflection) {
 }
 
 TEST(LidarReturns, TooWeakReturnsAreLost) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg = quiet_config();
   // Asphalt (0.1) at the -15 deg ring: 0.1 * sin(15) / 7^2 = 5.3e-4; the -13 deg ring is weaker.
   cfg.min_return_power = 4.5e-4;
@@ -122,7 +122,7 @@ TEST(LidarReturns, TooWeakReturnsAreLost) {
 TEST(LidarReturns, DualReturnsSeeThePanelAndTheWallBehind) {
   lb::TriangleMesh world = wall(30.0f, 50.0f, -10.0f, 10.0f);
   world.append(wall(10.0f, 0.3f, -10.0f, 10.0f, lb::Material::kMetal));  // a post ahead
-  lb::EmbreeScene scene(device(), world);
+  lb::RayScene scene(device(), world);
   lb::LidarConfig cfg = quiet_config();
   cfg.divergence_rays = 9;
   cfg.spec.beam_divergence_rad = 0.01;

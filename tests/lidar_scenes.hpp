@@ -8,8 +8,8 @@ namespace lb_test {
 
 constexpr double kDeg = M_PI / 180.0;
 
-inline std::shared_ptr<lb::EmbreeDevice> device() {
-  static auto d = std::make_shared<lb::EmbreeDevice>();
+inline std::shared_ptr<lb::RayDevice> device() {
+  static auto d = std::make_shared<lb::RayDevice>();
   return d;
 }
 

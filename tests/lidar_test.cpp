@@ -20,7 +20,7 @@ double clockwise_azimuth(const lb::LidarPoint& p) {
 }
 
 TEST(LidarScanner, FlatGroundRingsHitAtExactRanges) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   const lb::LidarConfig cfg = quiet_config();
   const lb::LidarScanner scanner(cfg);
   const double h = 1.8;
@@ -52,7 +52,7 @@ TEST(LidarScanner, FlatGroundRingsHitAtExactRanges) {
 }
 
 TEST(LidarScanner, EmptySceneGivesAnEmptyFrameWithItsPoses) {
-  lb::EmbreeScene scene(device(), lb::TriangleMesh{});
+  lb::RayScene scene(device(), lb::TriangleMesh{});
   const lb::LidarScanner scanner(quiet_config());
   const lb::LidarFrame f = scanner.scan(scene, at(1, 2, 3), at(2, 2, 3), 5.0, 50);
   EXPECT_TRUE(f.points.empty());
@@ -63,7 +63,7 @@ TEST(LidarScanner, EmptySceneGivesAnEmptyFrameWithItsPoses) {
 }
 
 TEST(LidarScanner, OneRevolutionSpansTheSweepAndTurnsClockwise) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg = quiet_config();
   for (double hz : {5.0, 10.0, 20.0}) {
     cfg.rotation_hz = hz;
@@ -96,7 +96,7 @@ TEST(LidarScanner, OneRevolutionSpansTheSweepAndTurnsClockwise) {
 }
 
 TEST(LidarScanner, BackToBackSweepsTileTheFiringGrid) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   const lb::LidarScanner scanner(quiet_config());
   const lb::LidarFrame a = scanner.scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 0);
   const lb::LidarFrame b = scanner.scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.1, 1);
@@ -109,7 +109,7 @@ TEST(LidarScanner, BackToBackSweepsTileTheFiringGrid) {
 }
 
 TEST(LidarScanner, DrivingTowardAWallSkewsItAndDeskewRemovesIt) {
-  lb::EmbreeScene scene(device(), wall(30.0f, 200.0f, -10.0f, 10.0f));
+  lb::RayScene scene(device(), wall(30.0f, 200.0f, -10.0f, 10.0f));
   lb::LidarConfig cfg = quiet_config();
   const double v = 20.0;  // m/s along +x for the 0.1 s sweep
   const lb::Pose start = at(0, 0, 1.8), end = at(v * 0.1, 0, 1.8);
@@ -130,7 +130,7 @@ TEST(LidarScanner, DrivingTowardAWallSkewsItAndDeskewRemovesIt) {
 }
 
 TEST(LidarScanner, VanIsHitOnlyOnItsVisibleFaceWithItsActorId) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   scene.add_actor(7, van_mesh());
   scene.set_actor_pose(7, lb::planar_pose(15.0, 0.0, 0.0, 0.0));
   scene.commit();
@@ -157,7 +157,7 @@ TEST(LidarScanner, VanIsHitOnlyOnItsVisibleFaceWithItsActorId) {
 }
 
 TEST(LidarScanner, MovingVanIsSeenWhereItIsAtEachFiring) {
-  lb::EmbreeScene scene(device(), lb::TriangleMesh{});
+  lb::RayScene scene(device(), lb::TriangleMesh{});
   scene.add_actor(3, van_mesh());
   scene.set_actor_motion(3, lb::planar_pose(15, 0, 0, 0), lb::planar_pose(16, 0, 0, 0));
   scene.commit();
@@ -173,7 +173,7 @@ TEST(LidarScanner, MovingVanIsSeenWhereItIsAtEachFiring) {
 }
 
 TEST(LidarModels, EveryModelLoadsAndScans) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   for (const char* name : {"vlp16", "hdl32e", "hdl64e", "os1_64"}) {
     lb::LidarConfig cfg = quiet_config();
     cfg.spec = lb::load_lidar_spec(name);

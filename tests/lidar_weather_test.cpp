@@ -20,7 +20,7 @@ namespace {
 
 using namespace lb_test;  // NOLINT: test helpers
 
-lb::LidarFrame scan(const lb::EmbreeScene& scene, const lb::LidarConfig& cfg) {
+lb::LidarFrame scan(const lb::RayScene& scene, const lb::LidarConfig& cfg) {
   const lb::LidarScanner scanner(cfg);
   return scanner.scan(scene, at(0, 0, 1.8), at(0, 0, 1.8), 0.0, 0);
 }
@@ -75,7 +75,7 @@ TEST(LidarWeather, FogAttenuationFollowsHahnerAtTheirTabulatedDensities) {
 // round(I_clear exp(-2 alpha r)), and it is kept iff rho cos(theta) exp(-2 alpha r) / r^2 >=
 // P_min (cos(theta) = x / r for the wall's normal along x): the power is attenuated exactly.
 void expect_wall_attenuated(const lb::Weather& w, double alpha) {
-  lb::EmbreeScene scene(device(), wall(20.0f, 60.0f, -20.0f, 20.0f));
+  lb::RayScene scene(device(), wall(20.0f, 60.0f, -20.0f, 20.0f));
   lb::LidarConfig cfg = quiet_config();
   cfg.spec.range_resolution_m = 0.0;
   const double rho = lb::material_info(lb::Material::kConcrete).reflectivity;
@@ -134,7 +134,7 @@ TEST(LidarWeather, RainAttenuatesWallReturnsByExpMinusTwoAlphaR) {
 
 // MAVS's rain range error: uniform in +-1.5 cm (sd 1.5 / sqrt(3) cm), on top of the sensor's.
 TEST(LidarWeather, RainMovesReturnsByAUniformRangeError) {
-  lb::EmbreeScene scene(device(), wall(20.0f, 20.0f, -5.0f, 10.0f));
+  lb::RayScene scene(device(), wall(20.0f, 20.0f, -5.0f, 10.0f));
   lb::LidarConfig cfg = quiet_config();
   cfg.spec.range_resolution_m = 0.0;
   const auto clear = by_beam(scan(scene, cfg));
@@ -175,7 +175,7 @@ TEST(LidarWeather, WaterFilmFresnelTerms) {
 // A wet asphalt plane: every ground return's intensity is round(I_dry k(theta)), kept iff
 // rho cos(theta) k(theta) / r^2 >= P_min, cos(theta) = height / range; fewer returns than dry.
 TEST(LidarWeather, WetRoadLowersTheGroundReturnRate) {
-  lb::EmbreeScene scene(device(), ground());
+  lb::RayScene scene(device(), ground());
   lb::LidarConfig cfg = quiet_config();
   cfg.spec.range_resolution_m = 0.0;
   cfg.min_return_power = 2e-5;
@@ -207,7 +207,7 @@ TEST(LidarWeather, WetRoadLowersTheGroundReturnRate) {
 // Wall returns lost (attenuated below the threshold or replaced by the fog's backscatter) as
 // the visibility falls; the fog returns lie near the sensor (Hahner et al. 2021, figure 3).
 TEST(LidarWeather, LostWallReturnsRiseWithFallingVisibility) {
-  lb::EmbreeScene scene(device(), wall(30.0f, 30.0f, -5.0f, 15.0f));
+  lb::RayScene scene(device(), wall(30.0f, 30.0f, -5.0f, 15.0f));
   lb::LidarConfig cfg = quiet_config();
   const auto count_wall = [](const lb::LidarFrame& f, int* fog) {
     int n = 0;
@@ -239,7 +239,7 @@ TEST(LidarWeather, LostWallReturnsRiseWithFallingVisibility) {
 }
 
 TEST(LidarWeather, FogReturnIsStrongestAndTheWallStaysTheLastInDualMode) {
-  lb::EmbreeScene scene(device(), wall(30.0f, 30.0f, -5.0f, 15.0f));
+  lb::RayScene scene(device(), wall(30.0f, 30.0f, -5.0f, 15.0f));
   lb::LidarConfig cfg = quiet_config();
   cfg.return_mode = lb::ReturnMode::kDual;
   cfg.min_return_power = 1e-9;  // a receiver sensitive enough to see the wall through the fog

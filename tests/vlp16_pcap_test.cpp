@@ -23,8 +23,8 @@ fs::path temp_dir() {
   return d;
 }
 
-std::shared_ptr<lb::EmbreeDevice> device() {
-  static auto d = std::make_shared<lb::EmbreeDevice>();
+std::shared_ptr<lb::RayDevice> device() {
+  static auto d = std::make_shared<lb::RayDevice>();
   return d;
 }
 
@@ -39,7 +39,7 @@ lb::TriangleMesh street() {
 }
 
 std::vector<lb::LidarFrame> scan_frames(const lb::LidarConfig& cfg, int count) {
-  lb::EmbreeScene scene(device(), street());
+  lb::RayScene scene(device(), street());
   const lb::LidarScanner scanner(cfg);
   std::vector<lb::LidarFrame> frames;
   for (int i = 0; i < count; ++i) {

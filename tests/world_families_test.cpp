@@ -9,10 +9,10 @@
 #include <lb/core/pose.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sensors/lidar_raycast.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
-#include <lb/sim/embree_scene.hpp>
 #include <lb/sim/mesh_io.hpp>
+#include <lb/sim/ray_cast.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <lb/sim/world.hpp>
 #include <map>
 #include <string>
@@ -138,10 +138,10 @@ struct FenceRays {
   }
   // Returns per material and the labels, through one ray path.
   std::vector<Material> cast(double pass, std::uint64_t seed, lb::RayPath path) const {
-    lb::EmbreeSceneOptions o;
+    lb::RaySceneOptions o;
     o.fence_pass_probability = pass;
     o.fence_seed = seed;
-    lb::EmbreeScene scene(std::make_shared<lb::EmbreeDevice>(), mesh, o);
+    lb::RayScene scene(std::make_shared<lb::RayDevice>(), mesh, o);
     std::vector<lb::CastHit> hits(rays.size());
     lb::cast_rays(scene, path, rays, int(rays.size()), hits.data());
     std::vector<Material> out;
@@ -189,7 +189,7 @@ TEST(CatchFence, DrawIsUniformAndDependsOnEveryInput) {
 }
 
 // A VLP-16 frame on lane 0 at arc length s, looking along the track.
-std::array<std::size_t, std::size_t(Material::kCount)> frame_materials(const lb::EmbreeScene& scene,
+std::array<std::size_t, std::size_t(Material::kCount)> frame_materials(const lb::RayScene& scene,
                                                                        double s) {
   const lb::TrackSample c = monza().at(s);
   const Eigen::Vector2d p = monza().point(s, monza().lane_offset_m(0));
@@ -206,7 +206,7 @@ std::array<std::size_t, std::size_t(Material::kCount)> frame_materials(const lb:
 // cross-section was the same, and so were the frames' per-material counts; the park differs.
 TEST(WorldFamilies, FramesOnTwoStraightsDiffer) {
   const lb::World& w = default_world();
-  lb::EmbreeScene scene(std::make_shared<lb::EmbreeDevice>(), w.mesh);
+  lb::RayScene scene(std::make_shared<lb::RayDevice>(), w.mesh);
   const auto a = frame_materials(scene, 3050.0), b = frame_materials(scene, 3750.0);
   EXPECT_NE(a, b);
   for (const auto& n : {a, b}) {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sim/embree_scene.hpp>
 #include <lb/sim/mesh_io.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>
 #include <map>
@@ -23,8 +23,8 @@ using lb::Material;
 struct MonzaWorld {
   lb::Track track = lb::load_track("monza");
   lb::TriangleMesh mesh = lb::build_world_mesh(track);
-  std::shared_ptr<lb::EmbreeDevice> device = std::make_shared<lb::EmbreeDevice>();
-  lb::EmbreeScene scene{device, mesh};
+  std::shared_ptr<lb::RayDevice> device = std::make_shared<lb::RayDevice>();
+  lb::RayScene scene{device, mesh};
 };
 const MonzaWorld& monza() {
   static const MonzaWorld w;
@@ -132,8 +132,8 @@ TEST(World, SameSeedSameWorldOtherSeedOtherTrees) {
 struct MonzaObjects {
   lb::Track track = lb::load_track("monza");
   lb::World world = lb::build_world(track);
-  std::shared_ptr<lb::EmbreeDevice> device = std::make_shared<lb::EmbreeDevice>();
-  lb::EmbreeScene scene{device, world.mesh};
+  std::shared_ptr<lb::RayDevice> device = std::make_shared<lb::RayDevice>();
+  lb::RayScene scene{device, world.mesh};
   MonzaObjects() { scene.set_world_objects(world.triangle_objects()); }
 };
 const MonzaObjects& monza_objects() {
@@ -231,8 +231,8 @@ TEST(VehicleMesh, BoundingBoxesMatchTheDimensions) {
 TEST(VehicleMesh, VanRearFaceFillsItsBox) {
   // Rays along +x from behind, over a grid covering 80% of the width and the body's height,
   // all hit the rear face at x = -L/2 (within the plates' 4 mm stand-off).
-  auto device = std::make_shared<lb::EmbreeDevice>();
-  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+  auto device = std::make_shared<lb::RayDevice>();
+  lb::RayScene scene(device, lb::TriangleMesh{});
   scene.add_actor(1, lb::make_van_mesh());
   scene.commit();
   for (double y = -0.8; y <= 0.8; y += 0.1)

@@ -9,7 +9,7 @@
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>
 #include <map>
@@ -94,7 +94,7 @@ Pose parked_pose() {
 }
 
 // A pool of max_actors instances per kind (ids k * max_actors + j + 1, as the scenes draw them).
-void add_actor_pool(const DatasetConfig& c, EmbreeScene& world) {
+void add_actor_pool(const DatasetConfig& c, RayScene& world) {
   for (std::size_t k = 0; k < c.kinds.size(); ++k)
     for (int j = 0; j < c.max_actors; ++j) {
       const auto id = static_cast<std::uint32_t>(k * c.max_actors + j + 1);
@@ -104,7 +104,7 @@ void add_actor_pool(const DatasetConfig& c, EmbreeScene& world) {
 }
 
 // Places the scene's actors (the rest of the pool parked) and casts its one frame.
-LidarFrame cast_scene(const DatasetConfig& c, const DatasetScene& scene, EmbreeScene& world) {
+LidarFrame cast_scene(const DatasetConfig& c, const DatasetScene& scene, RayScene& world) {
   for (std::uint32_t id = 1; id <= c.kinds.size() * c.max_actors; ++id)
     world.set_actor_pose(id, parked_pose());
   for (const SceneActor& a : scene.actors)
@@ -126,8 +126,8 @@ DatasetSummary generate_dataset(const DatasetConfig& c, const std::filesystem::p
   const Track track = load_track(c.track);
   const std::vector<DatasetScene> scenes = draw_dataset_scenes(c, track);
   create_folders(c, out);
-  auto device = std::make_shared<EmbreeDevice>();
-  EmbreeScene world(device, build_world_mesh(track, WorldConfig{}));
+  auto device = std::make_shared<RayDevice>();
+  RayScene world(device, build_world_mesh(track, WorldConfig{}));
   add_actor_pool(c, world);
   const std::string png = c.camera.write_images ? placeholder_png_bytes() : std::string();
   DatasetSummary sum;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/dataset.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -58,7 +58,7 @@ enum class RayFate { kMisses, kVisible, kOccluded };
 
 // Follows one ray through the scene up to the box's far side: the first hit on the actor makes
 // it visible, or occluded when something else was hit first; anything else misses the actor.
-RayFate follow_ray(const EmbreeScene& scene, const Eigen::Vector3d& origin_w,
+RayFate follow_ray(const RayScene& scene, const Eigen::Vector3d& origin_w,
                    const Eigen::Vector3d& dir_w, double t_out, std::uint32_t actor_id, float time) {
   constexpr double kStepM = 0.01;  // past a hit before casting on (float origins far from 0)
   constexpr int kMaxHits = 32;     // surfaces crossed before giving up (thin shells come in pairs)
@@ -110,9 +110,9 @@ std::optional<ImageBox> project_box_to_image(const Box3& box_sensor) {
   return box;
 }
 
-double camera_visibility(const EmbreeScene& scene, const Pose& T_world_sensor,
-                         const Box3& box_sensor, std::uint32_t actor_id, const ImageBox& box,
-                         int rays_per_side, float time) {
+double camera_visibility(const RayScene& scene, const Pose& T_world_sensor, const Box3& box_sensor,
+                         std::uint32_t actor_id, const ImageBox& box, int rays_per_side,
+                         float time) {
   constexpr double kMarginM = 0.05;  // meshes touch their box: a ray grazing it still counts
   const Eigen::Matrix3d R_vc = T_cam_velo_dataset().linear().transpose();
   const Eigen::Vector3d origin_w = T_world_sensor.translation();
@@ -134,7 +134,7 @@ double camera_visibility(const EmbreeScene& scene, const Pose& T_world_sensor,
   return reached == 0 ? -1.0 : static_cast<double>(visible) / reached;
 }
 
-std::vector<double> camera_visible_fractions(const FrameGroundTruth& gt, const EmbreeScene& scene,
+std::vector<double> camera_visible_fractions(const FrameGroundTruth& gt, const RayScene& scene,
                                              const Pose& T_world_sensor, int rays_per_side,
                                              float time) {
   std::vector<double> out(gt.actors.size(), -1.0);

@@ -6,7 +6,7 @@
 #include <lb/core/error.hpp>
 #include <lb/eval/ground_truth.hpp>
 #include <lb/sensors/cloud_io.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 
 namespace lb {
 namespace {
@@ -38,7 +38,7 @@ KittiTrackingWriter::KittiTrackingWriter(const std::filesystem::path& dir, const
 }
 
 void KittiTrackingWriter::add(const LidarFrame& frame, const std::vector<ActorState>& at_end,
-                              const EmbreeScene& scene) {
+                              const RayScene& scene) {
   write_kitti_bin(frame, dir_ / "velodyne" / kSequence / frame_file(frame.index, ".bin"));
   if (camera_.write_images)
     write_file_atomic(dir_ / "image_02" / kSequence / frame_file(frame.index, ".png"), png_);

@@ -21,8 +21,7 @@ class KittiTrackingWriter {
                       DatasetCameraConfig camera = {});
   // One frame: its cloud, its image and its label lines. at_end: every actor's exact state at
   // frame.t_end_s; scene: as cast, its motion interval the sweep (ray time 1 = the sweep end).
-  void add(const LidarFrame& frame, const std::vector<ActorState>& at_end,
-           const EmbreeScene& scene);
+  void add(const LidarFrame& frame, const std::vector<ActorState>& at_end, const RayScene& scene);
   void commit();  // label_02/0000.txt appears here
 
  private:

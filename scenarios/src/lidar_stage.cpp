@@ -17,15 +17,15 @@ LidarStage::LidarStage(const ScenarioConfig& cfg, const Track& track,
     : cfg_(cfg),
       track_(track),
       run_dir_(run_dir),
-      device_(std::make_shared<EmbreeDevice>()),
+      device_(std::make_shared<RayDevice>()),
       scanner_(cfg.lidar) {
   // 1. The static world, committed once.
   const WorldConfig& world = cfg.world;
   World w = build_world(track, world);
-  EmbreeSceneOptions scene_options;
+  RaySceneOptions scene_options;
   scene_options.fence_pass_probability = world.catch_fences.pass_probability;
   scene_options.fence_seed = world.seed;
-  scene_ = std::make_unique<EmbreeScene>(device_, w.mesh, scene_options);
+  scene_ = std::make_unique<RayScene>(device_, w.mesh, scene_options);
   scene_->set_world_objects(w.triangle_objects());  // LidarPoint::object_id of each return
   static_objects_ = std::move(w.objects);
   // 2. Every vehicle but the ego as an instance (the roof sensor does not see its own car).

@@ -8,7 +8,7 @@
 #include <lb/scenarios/scenario.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <lb/sim/track.hpp>
 #include <lb/sim/track_roi.hpp>
 #include <lb/sim/world.hpp>
@@ -42,8 +42,8 @@ class LidarStage {
   std::filesystem::path run_dir_;
   size_t ego_index_ = 0, target_index_ = 0;
   std::filesystem::path frames_dir_;
-  std::shared_ptr<EmbreeDevice> device_;
-  std::unique_ptr<EmbreeScene> scene_;
+  std::shared_ptr<RayDevice> device_;
+  std::unique_ptr<RayScene> scene_;
   std::vector<StaticObject> static_objects_;
   std::optional<TrackRoi> drivable_;  // set when a detector has `roi: track`
   LidarScanner scanner_;

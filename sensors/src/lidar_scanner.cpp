@@ -137,6 +137,15 @@ bool make_point(ScanState& st, const detail::SelectedEcho& se, const SensorRay& 
   return true;
 }
 
+// The echo's point, if it makes one, appended to the frame. Made in place: a point built on
+// the stack and pushed costs a store-forwarding stall per point (docs/performance.md).
+void emit_point(ScanState& st, const detail::SelectedEcho& se, const SensorRay& ray,
+                std::uint16_t ring, LidarFrame& frame) {
+  LidarPoint& p = frame.points.emplace_back();
+  p.ring = ring;
+  if (!make_point(st, se, ray, p)) frame.points.pop_back();
+}
+
 // Points of the echoes in st.echoes of slot b in sequence q.
 void emit_echoes(ScanState& st, std::size_t b, int q, LidarFrame& frame) {
   if (st.atmosphere) detail::apply_atmosphere(*st.atmosphere, st.cfg.return_mode, st.echoes);
@@ -145,11 +154,7 @@ void emit_echoes(ScanState& st, std::size_t b, int q, LidarFrame& frame) {
     find_spans(st, ray);
     detail::apply_drops(*st.atmosphere, st.cfg.return_mode, st.spans, st.rng, st.echoes);
   }
-  for (const auto& se : st.echoes) {
-    LidarPoint p;
-    p.ring = st.slots[b].ring;
-    if (make_point(st, se, ray, p)) frame.points.push_back(p);
-  }
+  for (const auto& se : st.echoes) emit_point(st, se, ray, st.slots[b].ring, frame);
 }
 
 // Turns the cast sub-rays of a block of `n_seq` sequences into points, sequence by sequence and
@@ -174,9 +179,7 @@ void collect_points(ScanState& st, int n_seq, LidarFrame& frame) {
           emit_echoes(st, b, q, frame);
           continue;
         }
-        LidarPoint p;
-        p.ring = st.slots[b].ring;
-        if (make_point(st, se, sensor_ray(st, st.slots[b], q), p)) frame.points.push_back(p);
+        emit_point(st, se, sensor_ray(st, st.slots[b], q), st.slots[b].ring, frame);
         continue;
       }
       st.sub_hits.clear();
@@ -243,7 +246,7 @@ LidarScanner::LidarScanner(LidarConfig config) : config_(std::move(config)) {
   }
 }
 
-LidarFrame LidarScanner::scan(const EmbreeScene& scene, const Pose& T_world_sensor_start,
+LidarFrame LidarScanner::scan(const RayScene& scene, const Pose& T_world_sensor_start,
                               const Pose& T_world_sensor_end, double t_start_s,
                               std::uint64_t frame_index,
                               const std::vector<SprayEmitter>& spray) const {

@@ -1,12 +1,13 @@
 #pragma once
 // The geometry of one sweep, private to the scanner: the fixed ray slots of a firing sequence,
 // the sensor's motion over the sweep, and the rays of a block of consecutive sequences in the
-// world (for Embree) and in the sensor frame (for the points). docs/lidar.md, "Ray casting".
+// world (for the ray caster) and in the sensor frame (for the points). docs/lidar.md, "Ray
+// casting".
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <lb/core/pose.hpp>
-#include <lb/sensors/lidar_raycast.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
+#include <lb/sim/ray_cast.hpp>
 #include <vector>
 
 namespace lb::detail {
@@ -60,7 +61,7 @@ struct SweepBlock {
 void fill_block(const LidarConfig& cfg, const SweepMotion& motion, long long n0, int n_seq,
                 double period_s, double t_start_s, SweepBlock& block);
 
-// The Embree rays of the block, slot by slot: ray of slot i and sequence q at i * size + q, so
+// The world rays of the block, slot by slot: ray of slot i and sequence q at i * size + q, so
 // a packet holds one laser over consecutive sequences, rays a fraction of a degree apart (far
 // more coherent than the 30-degree fan of one firing).
 void make_block_rays(const LidarConfig& cfg, const SweepMotion& motion,

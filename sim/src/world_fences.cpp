@@ -1,6 +1,6 @@
 // Catch (debris) fences: a wire-mesh panel on metal posts on top of the barrier or pit wall,
 // where a car leaving the track would reach people or the pits. The mesh is Material::kFence,
-// which the Embree scene makes partially transmissive (EmbreeSceneOptions).
+// which the Embree scene makes partially transmissive (RaySceneOptions).
 #include <cmath>
 #include <lb/sim/track.hpp>
 

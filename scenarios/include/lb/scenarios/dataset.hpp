@@ -19,7 +19,7 @@
 
 namespace lb {
 
-class EmbreeScene;
+class RayScene;
 
 // One split: which track sections its scenes are drawn from and how many.
 struct DatasetSplit {
@@ -192,12 +192,12 @@ std::optional<ImageBox> project_box_to_image(const Box3& box_sensor);
 // whose first hit is the actor, among those that reach it at all (past any occluders: rays
 // that would miss its mesh do not count); -1 when no ray reaches it. T_world_sensor: the camera
 // (= LiDAR) pose in the scene's world.
-double camera_visibility(const EmbreeScene& scene, const Pose& T_world_sensor,
-                         const Box3& box_sensor, std::uint32_t actor_id, const ImageBox& box,
-                         int rays_per_side, float time = 0.0f);
+double camera_visibility(const RayScene& scene, const Pose& T_world_sensor, const Box3& box_sensor,
+                         std::uint32_t actor_id, const ImageBox& box, int rays_per_side,
+                         float time = 0.0f);
 // camera_visibility of every gt actor with a point and a box in the image, -1 for the others
 // (kitti_objects' visible_fraction). time: the ray time in the scene's motion interval [0, 1].
-std::vector<double> camera_visible_fractions(const FrameGroundTruth& gt, const EmbreeScene& scene,
+std::vector<double> camera_visible_fractions(const FrameGroundTruth& gt, const RayScene& scene,
                                              const Pose& T_world_sensor, int rays_per_side,
                                              float time = 0.0f);
 // KITTI's occlusion level from the visible fraction (< 0: 3 unknown).

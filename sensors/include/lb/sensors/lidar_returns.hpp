@@ -2,7 +2,7 @@
 // The beam-return model shared by the scanner (docs/lidar.md, "Returns").
 #include <cstdint>
 #include <lb/sensors/lidar_spec.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <vector>
 
 namespace lb::detail {

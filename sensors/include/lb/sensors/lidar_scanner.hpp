@@ -1,14 +1,14 @@
 #pragma once
-// The ray-casting LiDAR emulator: one revolution of a rotating sensor through an EmbreeScene,
+// The ray-casting LiDAR emulator: one revolution of a rotating sensor through an RayScene,
 // every firing at its own time and sensor pose (motion during the sweep), with range noise,
 // quantisation, dropouts, an intensity model and optional beam divergence (docs/lidar.md).
 #include <cstdint>
 #include <lb/core/types.hpp>
 #include <lb/sensors/lidar_faults.hpp>
-#include <lb/sensors/lidar_raycast.hpp>
 #include <lb/sensors/lidar_spec.hpp>
 #include <lb/sensors/lidar_weather.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_cast.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <optional>
 #include <vector>
 
@@ -52,7 +52,7 @@ class LidarScanner {
   // span that interval (ray time 0 = sweep start, 1 = sweep end). Firings lie on a grid of
   // whole sequence periods since t = 0, so back-to-back sweeps neither overlap nor leave gaps.
   // `spray`: the vehicles that throw up spray (used when the weather has spray on a wet road).
-  LidarFrame scan(const EmbreeScene& scene, const Pose& T_world_sensor_start,
+  LidarFrame scan(const RayScene& scene, const Pose& T_world_sensor_start,
                   const Pose& T_world_sensor_end, double t_start_s, std::uint64_t frame_index,
                   const std::vector<SprayEmitter>& spray = {}) const;
 

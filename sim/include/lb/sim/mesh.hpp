@@ -25,7 +25,7 @@ enum class Material : std::uint8_t {
   kVehicleGlass,
   kTyre,
   kPlate,  // retroreflective licence plate
-  kFence,  // catch fences: wire mesh that passes part of the beam (EmbreeSceneOptions)
+  kFence,  // catch fences: wire mesh that passes part of the beam (RaySceneOptions)
   kCount
 };
 

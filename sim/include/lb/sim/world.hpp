@@ -43,7 +43,7 @@ struct VegetationConfig {
 // Debris (catch) fences: wire mesh on posts on top of the barriers where a car leaving the
 // track would reach people: the outside of corners (where there is run-off) and in front of
 // grandstands and the pits. A ray passes the mesh with `pass_probability` (drawn per ray and
-// triangle, deterministic per seed), else returns from it (EmbreeSceneOptions).
+// triangle, deterministic per seed), else returns from it (RaySceneOptions).
 struct CatchFenceConfig {
   bool enabled = true;
   double height_m = 3.0;                                   // mesh above the barrier top [m]

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <memory>
 #include <vector>
@@ -25,13 +25,13 @@ lb::TriangleMesh road_and_barrier() {
   return m;
 }
 
-class EmbreeSceneTest : public ::testing::Test {
+class RaySceneTest : public ::testing::Test {
  protected:
-  std::shared_ptr<lb::EmbreeDevice> device = std::make_shared<lb::EmbreeDevice>();
+  std::shared_ptr<lb::RayDevice> device = std::make_shared<lb::RayDevice>();
 };
 
-TEST_F(EmbreeSceneTest, RayDownHitsRoadAtSensorHeight) {
-  lb::EmbreeScene scene(device, road_and_barrier());
+TEST_F(RaySceneTest, RayDownHitsRoadAtSensorHeight) {
+  lb::RayScene scene(device, road_and_barrier());
   const auto hit = scene.cast(Vector3d(3.0, -2.0, 1.8), Vector3d(0, 0, -1), 100.0);
   ASSERT_TRUE(hit.has_value());
   EXPECT_NEAR(hit->range_m, 1.8, 1e-5);
@@ -40,10 +40,10 @@ TEST_F(EmbreeSceneTest, RayDownHitsRoadAtSensorHeight) {
   EXPECT_NEAR(hit->normal_world.z(), 1.0, 1e-6);  // facing the ray origin
 }
 
-TEST_F(EmbreeSceneTest, RaysThroughSharedEdgesNeverSlipThrough) {
+TEST_F(RaySceneTest, RaysThroughSharedEdgesNeverSlipThrough) {
   // The quad's diagonal runs (-50,-50)-(50,50): rays straight down onto it, and onto its
   // corners and outer edges, must all hit (watertight intersection).
-  lb::EmbreeScene scene(device, road_and_barrier());
+  lb::RayScene scene(device, road_and_barrier());
   for (double x = -49.75; x < 50.0; x += 0.5) {
     const auto hit = scene.cast(Vector3d(x, x, 1.8), Vector3d(0, 0, -1), 10.0);
     ASSERT_TRUE(hit.has_value()) << x;
@@ -51,8 +51,8 @@ TEST_F(EmbreeSceneTest, RaysThroughSharedEdgesNeverSlipThrough) {
   }
 }
 
-TEST_F(EmbreeSceneTest, RayTowardBarrierHitsAtItsDistance) {
-  lb::EmbreeScene scene(device, road_and_barrier());
+TEST_F(RaySceneTest, RayTowardBarrierHitsAtItsDistance) {
+  lb::RayScene scene(device, road_and_barrier());
   const auto hit = scene.cast(Vector3d(0.0, 0.0, 0.5), Vector3d(0, 1, 0), 100.0);
   ASSERT_TRUE(hit.has_value());
   EXPECT_NEAR(hit->range_m, 7.0, 1e-5);
@@ -64,15 +64,15 @@ TEST_F(EmbreeSceneTest, RayTowardBarrierHitsAtItsDistance) {
   EXPECT_NEAR(diag->range_m, 7.0 * std::sqrt(2.0), 1e-4);
 }
 
-TEST_F(EmbreeSceneTest, SkyAndRangeLimitMiss) {
-  lb::EmbreeScene scene(device, road_and_barrier());
+TEST_F(RaySceneTest, SkyAndRangeLimitMiss) {
+  lb::RayScene scene(device, road_and_barrier());
   EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.8), Vector3d(0, 0, 1), 100.0).has_value());
   EXPECT_FALSE(scene.cast(Vector3d(0, 0, 0.5), Vector3d(0, 1, 0), 6.9).has_value());
   EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.5), Vector3d(0, 1, 0), 100.0).has_value());  // over it
 }
 
-TEST_F(EmbreeSceneTest, EmptyWorldMissesEverything) {
-  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+TEST_F(RaySceneTest, EmptyWorldMissesEverything) {
+  lb::RayScene scene(device, lb::TriangleMesh{});
   for (const Vector3d& d : {Vector3d(0, 0, -1), Vector3d(1, 0, 0), Vector3d(0, 0, 1)})
     EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.8), d, 1000.0).has_value());
   scene.add_actor(3, lb::TriangleMesh{});  // an empty actor is legal and invisible
@@ -81,8 +81,8 @@ TEST_F(EmbreeSceneTest, EmptyWorldMissesEverything) {
   EXPECT_FALSE(scene.cast(Vector3d(0, 0, 1.0), Vector3d(1, 0, 0), 1000.0).has_value());
 }
 
-TEST_F(EmbreeSceneTest, VanInstanceIsLabelledAndMoves) {
-  lb::EmbreeScene scene(device, road_and_barrier());
+TEST_F(RaySceneTest, VanInstanceIsLabelledAndMoves) {
+  lb::RayScene scene(device, road_and_barrier());
   const lb::VehicleDims van;  // 5.0 x 2.0 x 2.5
   scene.add_actor(7, lb::make_van_mesh(van));
   EXPECT_TRUE(scene.has_actor(7));
@@ -105,18 +105,21 @@ TEST_F(EmbreeSceneTest, VanInstanceIsLabelledAndMoves) {
   ASSERT_TRUE(hit.has_value());
   EXPECT_NEAR(hit->range_m, 17.5, 0.01);
   EXPECT_EQ(hit->label.actor_id, 7u);
-  // The world (its own static scene, no instance) still answers as the world.
-  EXPECT_NE(scene.world_handle(), nullptr);
-  EXPECT_EQ(scene.world_instance_id(), RTC_INVALID_GEOMETRY_ID);
-  EXPECT_EQ(scene.label(0, 0, RTC_INVALID_GEOMETRY_ID).material, Material::kAsphalt);
-  EXPECT_EQ(scene.label(0, 2, RTC_INVALID_GEOMETRY_ID).material, Material::kMetal);
+  // The world (its own static scene, no instance) still answers as the world: the road below
+  // and the barrier beside it keep their materials.
   hit = scene.cast(Vector3d(0, 0, 1.8), Vector3d(0, 0, -1), 10.0);
   ASSERT_TRUE(hit.has_value());
   EXPECT_EQ(hit->label.actor_id, 0u);
+  EXPECT_EQ(hit->label.material, Material::kAsphalt);
+  hit = scene.cast(Vector3d(0, 0, 0.5), Vector3d(0, 1, 0), 10.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range_m, 7.0, 1e-5);
+  EXPECT_EQ(hit->label.actor_id, 0u);
+  EXPECT_EQ(hit->label.material, Material::kMetal);
 }
 
-TEST_F(EmbreeSceneTest, RetroreflectivePlateOnTheRear) {
-  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+TEST_F(RaySceneTest, RetroreflectivePlateOnTheRear) {
+  lb::RayScene scene(device, lb::TriangleMesh{});
   scene.add_actor(2, lb::make_van_mesh());
   scene.set_actor_pose(2, lb::planar_pose(10, 0, 0, 0));
   scene.commit();
@@ -127,8 +130,8 @@ TEST_F(EmbreeSceneTest, RetroreflectivePlateOnTheRear) {
   EXPECT_NEAR(hit->range_m, 7.5, 1e-3);
 }
 
-TEST_F(EmbreeSceneTest, MotionTransformSeenAtBothTimes) {
-  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+TEST_F(RaySceneTest, MotionTransformSeenAtBothTimes) {
+  lb::RayScene scene(device, lb::TriangleMesh{});
   scene.add_actor(4, lb::make_van_mesh());
   // Facing the sensor side-on: yaw 90 deg, so the van's right side (y = -W/2) faces -x.
   // t0: centre at x = 20, t1: x = 30 -> side face at x = 19 and 29.
@@ -146,53 +149,44 @@ TEST_F(EmbreeSceneTest, MotionTransformSeenAtBothTimes) {
   EXPECT_EQ(h1->label.actor_id, 4u);
 }
 
-TEST_F(EmbreeSceneTest, NormalToWorldRotatesInstanceNormals) {
-  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+TEST_F(RaySceneTest, InstanceNormalsTurnWithTheActorOverTheMotion) {
+  lb::RayScene scene(device, lb::TriangleMesh{});
   scene.add_actor(5, lb::make_van_mesh());
+  // Yaw 90 degrees at t0 and 180 at t1, centred at the origin: a ray from -20 m along +x meets
+  // the van's left side (normal +y in the vehicle, turned to -x) at t0, 1 m (half the width)
+  // from the centre, and its front (normal +x, turned to -x) at t1, 2.5 m from it.
   scene.set_actor_motion(5, lb::planar_pose(0, 0, 0, M_PI / 2), lb::planar_pose(0, 0, 0, M_PI));
   scene.commit();
-  // The instance's geometry id is what Embree reports as instID; find it via a hit.
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh{};
-  rh.ray.org_x = -20.0f;
-  rh.ray.org_z = 1.0f;
-  rh.ray.dir_x = 1.0f;
-  rh.ray.tfar = 100.0f;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene.actors_handle(), &ctx, &rh);
-  ASSERT_NE(rh.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
-  const unsigned inst = rh.hit.instID[0];
-  // Vehicle +x (forward) turns into world +y at t0 (yaw 90) and world -x at t1 (yaw 180).
-  const Vector3d n0 = scene.normal_to_world(Vector3d(2, 0, 0), inst, 0.0f);
-  const Vector3d n1 = scene.normal_to_world(Vector3d(2, 0, 0), inst, 1.0f);
-  EXPECT_NEAR((n0 - Vector3d(0, 1, 0)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((n1 - Vector3d(-1, 0, 0)).norm(), 0.0, 1e-9);
-  EXPECT_EQ(scene.label(rh.hit.geomID, rh.hit.primID, inst).actor_id, 5u);
-  // World normals are only normalised.
-  const Vector3d nw = scene.normal_to_world(Vector3d(0, 0, 3), RTC_INVALID_GEOMETRY_ID, 0.0f);
-  EXPECT_NEAR((nw - Vector3d(0, 0, 1)).norm(), 0.0, 1e-12);
+  const double range_m[2] = {19.0, 17.5};
+  for (const int t : {0, 1}) {
+    const auto hit = scene.cast(Vector3d(-20, 0, 1.0), Vector3d(1, 0, 0), 100.0, float(t));
+    ASSERT_TRUE(hit.has_value()) << t;
+    EXPECT_EQ(hit->label.actor_id, 5u);
+    EXPECT_NEAR(hit->range_m, range_m[t], 0.01) << t;  // the mesh's panels stand 4 mm proud
+    EXPECT_NEAR((hit->normal_world - Vector3d(-1, 0, 0)).norm(), 0.0, 1e-5) << t;
+  }
+  // A ray from above at t0 meets the roof: the normal turns up whatever the yaw.
+  const auto roof = scene.cast(Vector3d(0, 0, 10), Vector3d(0, 0, -1), 100.0, 0.0f);
+  ASSERT_TRUE(roof.has_value());
+  EXPECT_NEAR((roof->normal_world - Vector3d(0, 0, 1)).norm(), 0.0, 1e-5);
 }
 
 // The former single top-level scene (the world an identity instance beside the actors) and the
 // split one (flat static world, actors apart) answer every ray the same, ROBUST or not.
-TEST_F(EmbreeSceneTest, SplitAndCombinedLayoutsGiveTheSameHits) {
-  lb::EmbreeSceneOptions combined;
+TEST_F(RaySceneTest, SplitAndCombinedLayoutsGiveTheSameHits) {
+  lb::RaySceneOptions combined;
   combined.layout = lb::SceneLayout::kCombined;
-  lb::EmbreeSceneOptions fast;
+  lb::RaySceneOptions fast;
   fast.robust = false;
-  std::vector<std::unique_ptr<lb::EmbreeScene>> scenes;
-  for (const auto& o : {lb::EmbreeSceneOptions{}, combined, fast}) {
-    scenes.push_back(std::make_unique<lb::EmbreeScene>(device, road_and_barrier(), o));
+  std::vector<std::unique_ptr<lb::RayScene>> scenes;
+  for (const auto& o : {lb::RaySceneOptions{}, combined, fast}) {
+    scenes.push_back(std::make_unique<lb::RayScene>(device, road_and_barrier(), o));
     scenes.back()->add_actor(7, lb::make_van_mesh());
     scenes.back()->set_actor_motion(7, lb::planar_pose(20, 0, 0, 0),
                                     lb::planar_pose(25, 1, 0, 0.1));
     scenes.back()->commit();
   }
-  EXPECT_EQ(scenes[1]->world_handle(), nullptr);
-  EXPECT_NE(scenes[1]->world_instance_id(), RTC_INVALID_GEOMETRY_ID);
-  EXPECT_EQ(scenes[1]->label(0, 2, scenes[1]->world_instance_id()).material, Material::kMetal);
+  EXPECT_EQ(scenes[1]->layout(), lb::SceneLayout::kCombined);
   int actor_hits = 0, world_hits = 0;
   for (int i = 0; i < 200; ++i) {
     const double a = 2 * M_PI * i / 200.0, t = (i % 5) / 4.0;
@@ -213,8 +207,8 @@ TEST_F(EmbreeSceneTest, SplitAndCombinedLayoutsGiveTheSameHits) {
   EXPECT_GT(world_hits, 0);
 }
 
-TEST_F(EmbreeSceneTest, UnknownActorThrows) {
-  lb::EmbreeScene scene(device, lb::TriangleMesh{});
+TEST_F(RaySceneTest, UnknownActorThrows) {
+  lb::RayScene scene(device, lb::TriangleMesh{});
   EXPECT_THROW(scene.set_actor_pose(9, lb::Pose::Identity()), lb::RuntimeError);
 }
 

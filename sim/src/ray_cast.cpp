@@ -1,21 +1,26 @@
 #include <algorithm>
 #include <cmath>
-#include <lb/sensors/lidar_raycast.hpp>
+#include <lb/sim/ray_cast.hpp>
+
+#include "ray_scene_impl.hpp"
 
 namespace lb {
 namespace {
 
-// Ray i of the batch, its Embree result read back.
-CastHit make_hit(const EmbreeScene& scene, const RayBatch& ray, std::size_t i, float tfar,
-                 float ngx, float ngy, float ngz, unsigned geom_id, unsigned prim_id,
-                 unsigned inst_id) {
-  CastHit h;
-  if (geom_id == RTC_INVALID_GEOMETRY_ID) return h;
+// Ray i of the batch, its Embree result read back into h. Written in place, field by field:
+// a CastHit built on the stack and copied out costs a store-forwarding stall per ray.
+inline void read_hit(const RayScene::Impl& scene, const RayBatch& ray, std::size_t i, float tfar,
+                     float ngx, float ngy, float ngz, unsigned geom_id, unsigned prim_id,
+                     unsigned inst_id, CastHit& h) {
+  if (geom_id == RTC_INVALID_GEOMETRY_ID) {
+    h = CastHit{};
+    return;
+  }
   h.hit = true;
   h.range_m = tfar;
   // The world (no instance, or an identity one) reports Ng in world axes; actors in their
   // object space. |cos| = |Ng . d| / |Ng| for the unit ray direction d, in float for the world.
-  if (inst_id != RTC_INVALID_GEOMETRY_ID && inst_id != scene.world_instance_id()) {
+  if (!scene.is_world(inst_id)) {
     const Eigen::Vector3d n =
         scene.normal_to_world(Eigen::Vector3d(ngx, ngy, ngz), inst_id, ray.time[i]);
     const Eigen::Vector3d d(ray.dir_x[i], ray.dir_y[i], ray.dir_z[i]);
@@ -26,24 +31,52 @@ CastHit make_hit(const EmbreeScene& scene, const RayBatch& ray, std::size_t i, f
     h.cos_incidence = len2 > 0.0f ? std::min(1.0f, std::abs(dot) / std::sqrt(len2)) : 1.0f;
   }
   h.label = scene.label(geom_id, prim_id, inst_id);
-  return h;
 }
 
-// kSplit: the static world first, then the actors nearer than its hit (tfar); kCombined: one call.
-void intersect1(const EmbreeScene& scene, RTCIntersectContext& ctx, RTCRayHit& rh) {
+// Whether the segment org + t dir, t in [0, tfar], can meet the box. Conservative: the box is
+// padded (by far more than float rounding over a LiDAR's range) and a NaN slab (dir 0 on the
+// box's face) counts as a meeting.
+bool may_meet(const ActorBounds& box, float ox, float oy, float oz, float dx, float dy, float dz,
+              float tfar) {
+  constexpr float kPadM = 0.05f;
+  if (box.empty()) return false;  // no actor has a triangle
+  const float o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
+  float t0 = 0.0f, t1 = tfar;
+  for (int k = 0; k < 3; ++k) {
+    const float inv = 1.0f / d[k];
+    float a = (box.lower[k] - kPadM - o[k]) * inv, b = (box.upper[k] + kPadM - o[k]) * inv;
+    if (a > b) std::swap(a, b);
+    if (a > t0) t0 = a;  // NaN compares false: the slab does not narrow [t0, t1]
+    if (b < t1) t1 = b;
+  }
+  return t0 <= t1;
+}
+
+// kSplit: the static world first, then the actors nearer than its hit (tfar), unless no ray
+// can reach their box; kCombined: one call.
+void intersect1(const RayScene::Impl& scene, RTCIntersectContext& ctx, RTCRayHit& rh) {
   if (RTCScene world = scene.world_handle()) rtcIntersect1(world, &ctx, &rh);
-  if (scene.has_actors() || scene.layout() == SceneLayout::kCombined)
-    rtcIntersect1(scene.actors_handle(), &ctx, &rh);
+  if (!scene.cast_top()) return;
+  const RTCRay& r = rh.ray;
+  if (scene.options.layout == SceneLayout::kSplit &&
+      !may_meet(scene.actor_bounds, r.org_x, r.org_y, r.org_z, r.dir_x, r.dir_y, r.dir_z, r.tfar))
+    return;
+  rtcIntersect1(scene.top, &ctx, &rh);
 }
 
-void intersect16(const EmbreeScene& scene, RTCIntersectContext& ctx, const int* valid,
+void intersect16(const RayScene::Impl& scene, RTCIntersectContext& ctx, const int* valid,
                  RTCRayHit16& rh) {
   if (RTCScene world = scene.world_handle()) rtcIntersect16(valid, world, &ctx, &rh);
-  if (scene.has_actors() || scene.layout() == SceneLayout::kCombined)
-    rtcIntersect16(valid, scene.actors_handle(), &ctx, &rh);
+  if (!scene.cast_top()) return;
+  bool any = scene.options.layout == SceneLayout::kCombined;
+  const RTCRay16& r = rh.ray;
+  for (int i = 0; i < 16 && !any; ++i)
+    any = valid[i] && may_meet(scene.actor_bounds, r.org_x[i], r.org_y[i], r.org_z[i], r.dir_x[i],
+                               r.dir_y[i], r.dir_z[i], r.tfar[i]);
+  if (any) rtcIntersect16(valid, scene.top, &ctx, &rh);
 }
 
-void cast_single(const EmbreeScene& scene, RTCIntersectContext& ctx, const RayBatch& rays,
+void cast_single(const RayScene::Impl& scene, RTCIntersectContext& ctx, const RayBatch& rays,
                  std::size_t i, CastHit& out) {
   RTCRayHit rh;
   rh.ray.org_x = rays.org_x[i];
@@ -61,12 +94,12 @@ void cast_single(const EmbreeScene& scene, RTCIntersectContext& ctx, const RayBa
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   intersect1(scene, ctx, rh);
-  out = make_hit(scene, rays, i, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.hit.geomID,
-                 rh.hit.primID, rh.hit.instID[0]);
+  read_hit(scene, rays, i, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.hit.geomID,
+           rh.hit.primID, rh.hit.instID[0], out);
 }
 
 // Lanes [0, n) of the packet starting at ray `first`; idle lanes are masked off.
-void cast_packet(const EmbreeScene& scene, RTCIntersectContext& ctx, const RayBatch& rays,
+void cast_packet(const RayScene::Impl& scene, RTCIntersectContext& ctx, const RayBatch& rays,
                  std::size_t first, int n, CastHit* out) {
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
@@ -93,8 +126,8 @@ void cast_packet(const EmbreeScene& scene, RTCIntersectContext& ctx, const RayBa
   }
   intersect16(scene, ctx, valid, rh);
   for (int i = 0; i < n; ++i)
-    out[i] = make_hit(scene, rays, first + i, rh.ray.tfar[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i],
-                      rh.hit.Ng_z[i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.instID[0][i]);
+    read_hit(scene, rays, first + i, rh.ray.tfar[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i],
+             rh.hit.geomID[i], rh.hit.primID[i], rh.hit.instID[0][i], out[i]);
 }
 
 }  // namespace
@@ -104,7 +137,8 @@ void RayBatch::resize(std::size_t n) {
     v->resize(n);
 }
 
-void cast_rays(const EmbreeScene& scene, RayPath path, const RayBatch& rays, int n, CastHit* hits) {
+void cast_rays(const RayScene& rayscene, RayPath path, const RayBatch& rays, int n, CastHit* hits) {
+  const RayScene::Impl& scene = rayscene.impl();
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   if (path == RayPath::kSingle) {

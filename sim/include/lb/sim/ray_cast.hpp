@@ -1,10 +1,11 @@
 #pragma once
-// Batches of rays through an EmbreeScene: 16-wide packets (rtcIntersect16 with a valid mask)
-// or one rtcIntersect1 per ray. Results carry what the return model needs.
+// Batches of rays through a RayScene: 16-wide packets (Embree's rtcIntersect16 with a valid
+// mask) or one rtcIntersect1 per ray, both in sim/src/ray_cast.cpp. Results carry what a
+// return model needs (the LiDAR's, sensors/).
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
-#include <lb/sim/embree_scene.hpp>
+#include <lb/sim/ray_scene.hpp>
 #include <vector>
 
 namespace lb {
@@ -43,6 +44,6 @@ struct CastHit {
 };
 
 // Casts rays[0..n) (n <= rays.size()) and writes hits[0..n).
-void cast_rays(const EmbreeScene& scene, RayPath path, const RayBatch& rays, int n, CastHit* hits);
+void cast_rays(const RayScene& scene, RayPath path, const RayBatch& rays, int n, CastHit* hits);
 
 }  // namespace lb

@@ -17,15 +17,18 @@ include(cmake/Dependencies.cmake)
 include(cmake/ProjectOptions.cmake)
 
 # One static library per folder, linked one way:
-#   core <- sim <- sensors ; core <- detectors ; core <- eval ; all <- scenarios <- apps
+#   core <- formats ; core <- sim ; sim, formats <- sensors ; core <- detectors ;
+#   formats <- eval ; all <- scenarios <- apps
 lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
+# Text formats shared by every reader and writer: CSV lines, XML/HTML escaping, KITTI's types.
+lb_add_library(lb_formats formats lb_core)
 lb_add_library(lb_sim sim lb_core)
 # Embree, GeographicLib and libsumo stay behind sim's own sources (ray_scene_impl.hpp, geo.cpp,
 # sumo_adapter.cpp): none of their headers is in a public one.
 target_link_libraries(lb_sim PRIVATE embree lb::geographiclib lb::libsumo)
 target_compile_definitions(lb_sim PRIVATE
   LB_NETCONVERT="${NETCONVERT_EXECUTABLE}" LB_SUMO="${SUMO_EXECUTABLE}")
-lb_add_library(lb_sensors sensors lb_sim)
+lb_add_library(lb_sensors sensors lb_sim lb_formats)
 # PCL (pcl_adapter.cpp), GeographicLib (NMEA positions), Boost.Random (the range noise) and
 # the MCAP chunk codecs (mcap_compression.cpp): private to sensors' sources.
 target_link_libraries(lb_sensors PRIVATE lb::pcl lb::geographiclib Boost::headers lb::zstd
@@ -39,7 +42,7 @@ target_link_libraries(lb_detectors PUBLIC ${CMAKE_DL_LIBS})  # detector plugins 
 target_link_libraries(lb_detectors PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
 # The shipped models' folder (models/) for detectors' default model files (fcnn/params.cpp).
 target_compile_definitions(lb_detectors PRIVATE LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-lb_add_library(lb_eval eval lb_core)
+lb_add_library(lb_eval eval lb_core lb_formats)
 target_link_libraries(lb_eval PRIVATE Boost::headers)  # Boost.Graph's matching (tracking.cpp)
 lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/detectors/fcnn_config.hpp>
 #include <lb/scenarios/bench_report.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
@@ -85,13 +86,6 @@ ChildResult run_child(const std::vector<std::string>& argv, const fs::path& stdo
   return r;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // One suite: binary name, cores, and the filter for full and --quick runs ("" = all).
 struct SuiteSpec {
   const char* binary;
@@ -131,7 +125,7 @@ BenchSuite run_suite(const SuiteSpec& s, const fs::path& dir, const fs::path& tm
   if (r.exit_code != 0)
     throw RuntimeError("bench: " + std::string(s.binary) + " exited with " +
                        std::to_string(r.exit_code) + " (output: " + out.string() + ")");
-  return parse_benchmark_json(read_text(out), s.binary);
+  return parse_benchmark_json(read_file_if_present(out).value_or(""), s.binary);
 }
 
 // The scenario end to end with its detectors, as the user runs it; all cores.
@@ -153,7 +147,7 @@ ScenarioRunCost run_scenario_child(const fs::path& tmp, bool quick) {
   cost.wall_s = r.wall_s;
   cost.peak_rss_mib = r.peak_rss_mib;
   const fs::path info = tmp / "run" / "run.json";
-  return with_run_info(cost, read_text(info), info.string());
+  return with_run_info(cost, read_file_if_present(info).value_or(""), info.string());
 }
 
 void bench_command(const BenchArgs& a) {

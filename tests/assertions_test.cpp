@@ -346,7 +346,6 @@ TEST(AssertionTable, ShowsEachRowAndCount) {
 }
 
 TEST(Junit, EscapesAndParsesBack) {
-  EXPECT_EQ(lb::xml_escape("a<b>&\"c'\n\x01"), "a&lt;b&gt;&amp;&quot;c&apos;&#10;?");
   lb::JunitSuite s{"suite <1>", 1.5, {}};
   s.cases.push_back({"ok case", "cls", 0.25, std::nullopt, "", ""});
   s.cases.push_back(

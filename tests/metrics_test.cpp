@@ -385,7 +385,8 @@ TEST(Metrics, ConfigValidation) {
   EXPECT_THROW(lb::eval::validate(c, "s.yaml"), lb::ConfigError);
 }
 
-TEST(Results, CommaInNameDoesNotShiftColumns) {
+// A name with a comma is quoted (formats' csv_field) and reads back whole, columns in place.
+TEST(Results, CommaInNameRoundTripsQuoted) {
   lb::eval::FrameRow r;
   r.detector = "a,b";
   const auto path = std::filesystem::temp_directory_path() / "lb_metrics_test_comma.csv";
@@ -393,7 +394,7 @@ TEST(Results, CommaInNameDoesNotShiftColumns) {
   const auto rows = lb::eval::read_per_frame_csv(path);
   std::filesystem::remove(path);
   ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].detector, "a;b");
+  EXPECT_EQ(rows[0].detector, "a,b");
 }
 
 TEST(Metrics, WarmupFramesAreNotScored) {

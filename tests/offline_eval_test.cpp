@@ -14,6 +14,7 @@
 #include <lb/core/error.hpp>
 #include <lb/detectors/detector.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/offline_eval.hpp>
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
@@ -190,7 +191,7 @@ class OfflineEval : public ::testing::Test {
         const double yaw = o.yaw_rad ? *o.yaw_rad : std::nan("");
         std::snprintf(line, sizeof line,
                       "%s 0 0 0 0 0 0 0 %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n",
-                      lb::kitti_type(o.cls), o.height_m, o.width_m, o.length_m, o.centre.x(),
+                      lb::kitti_type_of(o.cls), o.height_m, o.width_m, o.length_m, o.centre.x(),
                       o.centre.y(), o.centre.z() - o.height_m / 2, yaw, o.confidence);
         k << line;
         std::snprintf(line, sizeof line, "%llu,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,",

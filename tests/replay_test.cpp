@@ -185,10 +185,8 @@ TEST(ReplayKitti, CalibAndLabelToLidarFrame) {
   const lb::KittiCalib c = lb::read_kitti_calib(d / "calib.txt");
   const auto labels = lb::read_kitti_labels(d / "label.txt");
   ASSERT_EQ(labels.size(), 2u);  // DontCare dropped
-  EXPECT_EQ(lb::kitti_class(labels[0].type), lb::ObjectClass::kSmallMotor);
-  EXPECT_EQ(lb::kitti_class(labels[1].type), lb::ObjectClass::kPedestrian);
-  EXPECT_EQ(lb::kitti_class("Van"), lb::ObjectClass::kBigMotor);
-  EXPECT_EQ(lb::kitti_class("Cyclist"), lb::ObjectClass::kNonMotor);
+  EXPECT_EQ(labels[0].type, "Car");
+  EXPECT_EQ(labels[1].type, "Pedestrian");
   // x_velo = R^T (x_cam - t) = (z - tz, -(x - tx), -(y - ty)) = (10.3, -0.9, -1.7) for the
   // bottom centre; the box centre is h/2 = 0.75 higher; yaw = -0.3 - pi/2.
   const lb::Box3 b = lb::kitti_box_velo(labels[0], c);

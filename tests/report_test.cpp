@@ -99,8 +99,6 @@ TEST(ReportFormat, Base64RoundTrip) {
   EXPECT_EQ(lb::eval::base64_encode("foobar"), "Zm9vYmFy");
   EXPECT_EQ(lb::eval::base64_encode("fo"), "Zm8=");
   EXPECT_FALSE(lb::eval::base64_decode("Zm9").has_value());
-  EXPECT_EQ(lb::eval::html_escape("<a href=\"x\">&</a>"),
-            "&lt;a href=&quot;x&quot;&gt;&amp;&lt;/a&gt;");
 }
 
 TEST(Report, RendersEveryFigureAndRebuildsFromTheFolder) {

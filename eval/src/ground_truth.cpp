@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <lb/core/pose.hpp>
 #include <lb/eval/ground_truth.hpp>
+#include <lb/formats/csv.hpp>
 #include <unordered_map>
 
 namespace lb {
@@ -37,13 +38,6 @@ Box3 box_at(const Box3& box_ref, double speed_mps, double dt_before_ref_s) {
   b.centre.x() -= back_m * std::cos(box_ref.yaw_rad);
   b.centre.y() -= back_m * std::sin(box_ref.yaw_rad);
   return b;
-}
-
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 
 }  // namespace
@@ -154,7 +148,7 @@ void GtCsvWriter::append(const FrameGroundTruth& frame) {
                   w.yaw_rad, s.centre.x(), s.centre.y(), s.centre.z(), s.yaw_rad, r.distance_m,
                   r.bearing_rad, r.n_points);
     out_->stream() << frame.frame_index << ',' << std::to_string(frame.t_s) << ',' << r.actor_id
-                   << ',' << csv_text(r.name) << ',' << to_string(r.cls) << ',' << buf
+                   << ',' << csv_field(r.name) << ',' << to_string(r.cls) << ',' << buf
                    << faces_to_string(r.visible_faces) << ',' << faces_to_string(r.hit_faces)
                    << '\n';
   }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/eval/gnuplot.hpp>
 #include <lb/eval/report.hpp>
 #include <lb/eval/report_format.hpp>
@@ -152,13 +153,6 @@ std::string run_gnuplot(const std::filesystem::path& dir, const std::string& scr
   return run_gnuplot_script(dir / "compare.gp", dir / "gnuplot.log", gnuplot);
 }
 
-std::string read_bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The three overlaid histograms as <figure>s with embedded PNGs (a temporary folder).
 std::string stats_figures(const std::vector<RunPointStats>& runs, const std::string& gnuplot) {
   static int counter = 0;
@@ -195,7 +189,7 @@ std::string stats_figures(const std::vector<RunPointStats>& runs, const std::str
     const std::filesystem::path png = dir / (std::string(f.id) + ".png");
     if (!std::filesystem::exists(png) || std::filesystem::file_size(png, ec) == 0) continue;
     out += "<figure><img alt=\"" + std::string(f.id) + "\" src=\"data:image/png;base64," +
-           base64_encode(read_bytes(png)) + "\"><figcaption>" + f.title +
+           base64_encode(read_file_if_present(png).value_or("")) + "\"><figcaption>" + f.title +
            "</figcaption></figure>\n";
   }
   std::filesystem::remove_all(dir, ec);

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/eval/report.hpp>
 #include <lb/eval/report_format.hpp>
 #include <sstream>
@@ -229,21 +230,15 @@ std::string extras_tables(const json& dets, const json& results) {
          rtk_table(dets, results);
 }
 
-std::string read_bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string figures(const std::vector<Plot>& plots, const std::string& plot_error) {
   std::string s = "<h2>Figures</h2>\n";
   if (!plot_error.empty()) s += "<p><b>Figures incomplete:</b> " + html_escape(plot_error) + "</p>";
   if (plots.empty()) s += "<p>No figures (no frames with detectors or snapshots).</p>\n";
   for (const Plot& p : plots)
     s += "<figure><img alt=\"" + html_escape(p.id) + "\" src=\"data:image/png;base64," +
-         base64_encode(read_bytes(p.png)) + "\"><figcaption>" + html_escape(p.title) + " (plots/" +
-         html_escape(p.png.filename().string()) + ")</figcaption></figure>\n";
+         base64_encode(read_file_if_present(p.png).value_or("")) + "\"><figcaption>" +
+         html_escape(p.title) + " (plots/" + html_escape(p.png.filename().string()) +
+         ")</figcaption></figure>\n";
   return s;
 }
 

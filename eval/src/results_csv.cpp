@@ -7,6 +7,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/formats/csv.hpp>
 #include <sstream>
 
 namespace lb::eval {
@@ -35,27 +36,11 @@ std::optional<double>* opt_fields(FrameRow& r, std::size_t i) {
   return i < 13 ? f[i] : nullptr;
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 double parse_num(const std::string& s, const std::string& file, int line, const char* col) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size()) throw ConfigError(file, line, col, "not a number");
   return v;
-}
-
-// Names go into cells unquoted: a comma or line break would shift the columns.
-std::string safe(std::string s) {
-  for (char& c : s)
-    if (c == ',' || c == '\n' || c == '\r') c = ';';
-  return s;
 }
 
 std::string per_frame_header() {
@@ -65,8 +50,8 @@ std::string per_frame_header() {
 }
 
 std::string per_frame_line(FrameRow r) {
-  std::string out = fmt(r.t_s) + "," + std::to_string(r.frame) + "," + safe(r.detector) + "," +
-                    safe(r.phase) + ",";
+  std::string out = fmt(r.t_s) + "," + std::to_string(r.frame) + "," + csv_field(r.detector) + "," +
+                    csv_field(r.phase) + ",";
   out += std::string(r.target_present ? "1" : "0") + "," + (r.matched ? "1" : "0") + "," +
          (r.matched_rtk ? "1" : "0") + "," + (r.failed ? "1" : "0");
   for (std::size_t i = 0; i < 13; ++i) out += "," + fmt(*opt_fields(r, i));
@@ -108,13 +93,13 @@ std::vector<FrameRow> read_per_frame_csv(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::string line;
   const std::vector<std::string> header =
-      std::getline(in, line) ? split(line) : std::vector<std::string>{};
+      std::getline(in, line) ? split_csv_line(line) : std::vector<std::string>{};
   if (!is_per_frame_header(header)) throw ConfigError(name, 1, "", "not a per_frame.csv header");
   const std::size_t columns = header.size();
   std::vector<FrameRow> rows;
   for (int ln = 2; std::getline(in, line); ++ln) {
     if (line.empty()) continue;
-    const std::vector<std::string> c = split(line);
+    const std::vector<std::string> c = split_csv_line(line);
     if (c.size() != columns)
       throw ConfigError(name, ln, "", "expected " + std::to_string(columns) + " columns");
     FrameRow r;

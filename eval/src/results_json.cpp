@@ -4,6 +4,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/eval/metrics_accum.hpp>
 #include <lb/eval/paper_findings.hpp>
 #include <lb/eval/results.hpp>
@@ -252,11 +253,9 @@ json read_run_results(const std::filesystem::path& run_dir) {
 }
 
 json read_json_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw RuntimeError("cannot read " + file.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::optional<std::string> bytes = read_file_if_present(file);
+  if (!bytes) throw RuntimeError("cannot read " + file.string());
+  const std::string& text = *bytes;
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -17,11 +18,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 fs::path checkpoint_dir(const fs::path& run_dir) { return run_dir / "checkpoint"; }
-
-std::string slurp_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // JSON has no NaN: it is written as null and read back as NaN.
 double num(const json& j) {
@@ -85,7 +81,7 @@ constexpr std::size_t kMaxChunkFrames = 100000;
 // (a chunk is written atomically, so a bad one is not ours: it is ignored).
 bool read_chunk(const fs::path& file, std::map<std::uint64_t, FrameDetections>& out) {
   try {
-    const json j = json::parse(slurp_file(file));
+    const json j = json::parse(read_file_if_present(file).value_or(""));
     // `first` must be the unsigned frame index in the chunk's own name: get<uint64_t>() of a
     // tampered -5 wrapped to 2^64 - 5, and the indices after it wrapped on to 0 (issue 26).
     const json& first = j.at("first");

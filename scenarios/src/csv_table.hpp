@@ -7,31 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/formats/csv.hpp>
 #include <map>
 #include <string>
 #include <vector>
 
 namespace lb::detail {
-
-// One CSV line; double quotes group (gt.csv quotes names that contain a comma).
-inline std::vector<std::string> split_quoted(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
-      out.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
-    }
-  }
-  return out;
-}
 
 // A CSV file with a header: rows as fields, columns looked up by name.
 struct Csv {
@@ -73,11 +54,11 @@ inline Csv read_csv(const std::filesystem::path& path) {
   Csv csv{path.string(), {}, {}, {}};
   std::string line;
   if (!std::getline(in, line)) throw ConfigError(csv.file, 1, "header", "empty file");
-  const std::vector<std::string> head = split_quoted(line);
+  const std::vector<std::string> head = split_csv_line(line);
   for (std::size_t i = 0; i < head.size(); ++i) csv.col[head[i]] = i;
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty() || line == "\r") continue;
-    csv.rows.push_back(split_quoted(line));
+    csv.rows.push_back(split_csv_line(line));
     if (csv.rows.back().size() != head.size())
       throw ConfigError(csv.file, n, "line",
                         std::to_string(head.size()) + " fields expected, got " +

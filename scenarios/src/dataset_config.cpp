@@ -1,5 +1,6 @@
 // The dataset YAML (datasets/*.yaml, docs/dataset.md), read through lb::Fields.
 #include <lb/detectors/fcnn_features.hpp>
+#include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/dataset.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
@@ -49,7 +50,7 @@ void read_scene(const Fields& f, DatasetConfig& c) {
   if (c.kinds.empty()) f.fail("kinds", "expected at least one kind");
   for (const std::string& k : c.kinds) {
     try {
-      (void)object_class_of(k);
+      (void)object_class_of_kind(k);
     } catch (const std::invalid_argument&) {
       f.fail("kinds", "unknown kind '" + k +
                           "' (van, car, truck, quadricycle, motorbike, "

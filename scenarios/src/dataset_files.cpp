@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <lb/detectors/fcnn_features.hpp>
+#include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/dataset.hpp>
 #include <stdexcept>
 
@@ -63,23 +64,6 @@ std::string npy_of(const char* descr, const std::vector<T>& data, const std::vec
 
 }  // namespace
 
-std::string kitti_type_of(const std::string& kind) {
-  if (kind == "van") return "Van";
-  if (kind == "car" || kind == "quadricycle") return "Car";
-  if (kind == "truck") return "Truck";
-  if (kind == "motorbike") return "Cyclist";
-  if (kind == "pedestrian") return "Pedestrian";
-  throw std::invalid_argument("unknown actor kind '" + kind + "'");
-}
-
-ObjectClass object_class_of(const std::string& kind) {
-  if (kind == "van" || kind == "truck") return ObjectClass::kBigMotor;
-  if (kind == "car" || kind == "quadricycle") return ObjectClass::kSmallMotor;
-  if (kind == "motorbike") return ObjectClass::kNonMotor;
-  if (kind == "pedestrian") return ObjectClass::kPedestrian;
-  throw std::invalid_argument("unknown actor kind '" + kind + "'");
-}
-
 Pose T_cam_velo_dataset() {
   Pose T = Pose::Identity();
   T.linear() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
@@ -123,11 +107,11 @@ std::vector<KittiObject> kitti_objects(const FrameGroundTruth& gt,
     if (a.n_points == 0) continue;
     const std::optional<ImageBox> image = project_box_to_image(a.box_sensor);
     if (!image && !camera.labels_outside_camera) continue;
-    std::string kind;  // "" (an actor missing from the list) throws in kitti_type_of
+    std::string kind;  // "" (an actor missing from the list) throws in kitti_type_of_kind
     for (const SceneActor& s : actors)
       if (s.state.actor_id == a.actor_id) kind = s.kind;
     KittiObject o;
-    o.type = kitti_type_of(kind);
+    o.type = kitti_type_of_kind(kind);
     o.actor_id = a.actor_id;
     if (image) {
       o.truncated = image->truncated;

@@ -1,5 +1,6 @@
 // Randomised static scenes on the track: the ego and its actors as drawn (docs/dataset.md).
 #include <cmath>
+#include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/dataset.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <random>
@@ -78,7 +79,7 @@ void place_actors(std::mt19937_64& rng, const DatasetConfig& c, const Track& tra
       a.kind = kind;
       a.state.actor_id = static_cast<std::uint32_t>(ki * c.max_actors + used_per_kind[ki]++ + 1);
       a.state.name = kind;
-      a.state.cls = object_class_of(kind);
+      a.state.cls = object_class_of_kind(kind);
       a.state.T_world_vehicle = ground_pose(fp.centre, yaw);
       a.state.length_m = dims.length_m;
       a.state.width_m = dims.width_m;

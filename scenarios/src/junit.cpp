@@ -1,6 +1,7 @@
 // JUnit XML writer (the de-facto schema of Ant's JUnit report, as Jenkins and GitLab read it).
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
+#include <lb/formats/escape.hpp>
 #include <lb/scenarios/junit.hpp>
 
 namespace lb {
@@ -35,42 +36,6 @@ void append_case(std::string& out, const JunitCase& c) {
 }
 
 }  // namespace
-
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;
-      case '\r':
-        out += "&#13;";
-        break;
-      case '\t':
-        out += "&#9;";
-        break;
-      default:
-        out += (static_cast<unsigned char>(ch) < 0x20) ? '?' : ch;
-    }
-  }
-  return out;
-}
 
 std::string junit_xml(const std::vector<JunitSuite>& suites) {
   std::size_t tests = 0;

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
+#include <lb/formats/csv.hpp>
+#include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/offline_eval.hpp>
 #include <sstream>
 
@@ -70,14 +73,9 @@ std::optional<std::uint64_t> parse_index(const std::string& tok) {
   return v;
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (char c : line) {
-    if (c == ',')
-      out.emplace_back();
-    else
-      out.back() += c;
-  }
+// One CSV line's fields, each trimmed.
+std::vector<std::string> trimmed_fields(const std::string& line) {
+  std::vector<std::string> out = split_csv_line(line);
   for (std::string& s : out) s = trim(s);
   return out;
 }
@@ -117,7 +115,7 @@ bool kitti_line(const std::string& text, const std::string& file, int n, Obstacl
 
 // One CSV data line; returns the frame index.
 std::uint64_t csv_line(const std::string& text, const std::string& file, int n, Obstacle& o) {
-  const std::vector<std::string> f = split_csv(text);
+  const std::vector<std::string> f = trimmed_fields(text);
   if (f.size() != 11)
     throw ConfigError(
         file, n, "line",
@@ -157,27 +155,7 @@ std::optional<ObjectClass> object_class_from_string(const std::string& s) {
   for (ObjectClass c : {ObjectClass::kUnknown, ObjectClass::kSmallMotor, ObjectClass::kBigMotor,
                         ObjectClass::kNonMotor, ObjectClass::kPedestrian})
     if (s == to_string(c)) return c;
-  if (s == "Car") return ObjectClass::kSmallMotor;
-  if (s == "Van" || s == "Truck" || s == "Tram") return ObjectClass::kBigMotor;
-  if (s == "Cyclist") return ObjectClass::kNonMotor;
-  if (s == "Pedestrian" || s == "Person_sitting") return ObjectClass::kPedestrian;
-  if (s == "Misc") return ObjectClass::kUnknown;
-  return std::nullopt;
-}
-
-const char* kitti_type(ObjectClass c) {
-  switch (c) {
-    case ObjectClass::kSmallMotor:
-      return "Car";
-    case ObjectClass::kBigMotor:
-      return "Van";
-    case ObjectClass::kNonMotor:
-      return "Cyclist";
-    case ObjectClass::kPedestrian:
-      return "Pedestrian";
-    default:
-      return "Misc";
-  }
+  return object_class_of_kitti_type(s);
 }
 
 ExternalDetections read_detections_text(const std::string& text, const std::string& file_label,
@@ -219,18 +197,6 @@ ExternalDetections read_detections_text(const std::string& text, const std::stri
   return out;
 }
 
-namespace {
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file.string(), 0, "", "cannot read the detections file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
-
 ExternalDetections read_detections(const fs::path& path, DetectionsFormat format) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ConfigError(path.string(), 0, "--detections", "no such path");
@@ -238,7 +204,8 @@ ExternalDetections read_detections(const fs::path& path, DetectionsFormat format
     const fs::path file = fs::is_directory(path, ec) ? path / "detections.csv" : path;
     if (!fs::is_regular_file(file, ec))
       throw ConfigError(file.string(), 0, "--detections", "no detections CSV file");
-    return read_detections_text(read_text(file), file.string(), format);
+    return read_detections_text(read_file(file, "cannot read the detections file"), file.string(),
+                                format);
   }
   if (!fs::is_directory(path, ec))
     throw ConfigError(path.string(), 0, "--detections",
@@ -254,7 +221,8 @@ ExternalDetections read_detections(const fs::path& path, DetectionsFormat format
     if (!seen.emplace(*frame, e.path()).second)
       throw ConfigError(e.path().string(), 0, "file name",
                         "same frame as " + seen[*frame].filename().string());
-    ExternalDetections one = read_detections_text(read_text(e.path()), e.path().string(), format);
+    ExternalDetections one = read_detections_text(
+        read_file(e.path(), "cannot read the detections file"), e.path().string(), format);
     std::vector<Obstacle>& dst = out.by_frame[*frame];
     for (auto& [k, obs] : one.by_frame) dst.insert(dst.end(), obs.begin(), obs.end());
     out.origin[*frame] = {e.path().string(), 0};

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/eval/association.hpp>
+#include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/replay.hpp>
 #include <sstream>
 
@@ -92,14 +93,6 @@ std::vector<KittiLabel> read_kitti_labels(const fs::path& file) {
   return out;
 }
 
-ObjectClass kitti_class(const std::string& type) {
-  if (type == "Car") return ObjectClass::kSmallMotor;
-  if (type == "Van" || type == "Truck" || type == "Tram") return ObjectClass::kBigMotor;
-  if (type == "Cyclist") return ObjectClass::kNonMotor;
-  if (type == "Pedestrian" || type == "Person_sitting") return ObjectClass::kPedestrian;
-  return ObjectClass::kUnknown;  // Misc
-}
-
 Box3 kitti_box_velo(const KittiLabel& label, const KittiCalib& calib) {
   // x_rect = R0 * T_cam_velo * x_velo (devkit readme), so x_velo = inv(Tr) * inv(R0) * x_rect.
   const Eigen::Vector3d x_ref = calib.R0_rect.inverse() * label.location_cam;
@@ -127,7 +120,7 @@ std::vector<eval::GtObject> replay_ground_truth(const std::vector<KittiLabel>& l
   for (std::size_t i = 0; i < labels.size(); ++i) {
     eval::GtObject g;
     g.actor_id = static_cast<std::uint32_t>(i + 1);
-    g.cls = kitti_class(labels[i].type);
+    g.cls = object_class_of_kitti_type(labels[i].type).value_or(ObjectClass::kUnknown);
     g.box_sensor = kitti_box_velo(labels[i], calib);
     const Box3& b = g.box_sensor;
     const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);

@@ -7,6 +7,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/detectors/fcnn_model.hpp>
 #include <lb/scenarios/mcap_export.hpp>
 #include <lb/scenarios/phases.hpp>
@@ -45,10 +46,7 @@ void timed(double& acc_s, F&& f) {
 }
 
 std::string scenario_text(const ScenarioConfig& cfg) {
-  std::ifstream in(cfg.file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_file_if_present(cfg.file).value_or("");
 }
 
 // The scenario's identity for --resume: its file and what the loader resolved into it.

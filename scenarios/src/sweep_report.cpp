@@ -7,6 +7,7 @@
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
 #include <lb/eval/gnuplot.hpp>
+#include <lb/formats/escape.hpp>
 #include <map>
 #include <set>
 #include <sstream>
@@ -26,13 +27,6 @@ std::string quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
-}
-
-std::string html(const std::string& s) {
-  std::string out;
-  for (char c : s)
-    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
 }
 
 std::string num(double v) {
@@ -113,14 +107,14 @@ std::string run_gnuplot(const fs::path& script, const std::vector<Figure>& figs)
 std::string table_html(const SweepManifest& m, const std::vector<SweepRow>& rows) {
   std::ostringstream h;
   h << "<table>\n<tr><th>point</th>";
-  for (const StudyAxis& a : m.axes) h << "<th>" << html(a.path) << "</th>";
+  for (const StudyAxis& a : m.axes) h << "<th>" << html_escape(a.path) << "</th>";
   h << "<th>detector</th>";
-  for (const std::string& name : m.metrics) h << "<th>" << html(name) << "</th>";
+  for (const std::string& name : m.metrics) h << "<th>" << html_escape(name) << "</th>";
   h << "</tr>\n";
   for (const SweepRow& r : rows) {
     h << "<tr><td>" << r.index << "</td>";
-    for (const std::string& v : r.values) h << "<td>" << html(v) << "</td>";
-    h << "<td>" << html(r.detector) << "</td>";
+    for (const std::string& v : r.values) h << "<td>" << html_escape(v) << "</td>";
+    h << "<td>" << html_escape(r.detector) << "</td>";
     for (const auto& v : r.metrics) h << "<td>" << (v ? num(*v) : "") << "</td>";
     h << "</tr>\n";
   }
@@ -164,24 +158,26 @@ fs::path write_sweep_report(const fs::path& dir, const SweepManifest& m,
     plot_error = run_gnuplot(plots / "sweep.gp", figs);
   }
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sweep " << html(m.name)
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sweep " << html_escape(m.name)
     << "</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
        "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}</style></head><body>\n"
-    << "<h1>Sweep " << html(m.name) << "</h1>\n<p>" << m.points << " points";
-  for (const StudyAxis& a : m.axes) h << "; " << html(a.path) << " (" << a.values.size() << ")";
+    << "<h1>Sweep " << html_escape(m.name) << "</h1>\n<p>" << m.points << " points";
+  for (const StudyAxis& a : m.axes)
+    h << "; " << html_escape(a.path) << " (" << a.values.size() << ")";
   h << ". Table: <a href=\"sweep.csv\">sweep.csv</a>; each point's run folder: points/NNNN/"
        ".</p>\n";
-  if (!plot_error.empty()) h << "<p><b>No figures:</b> " << html(plot_error) << "</p>\n";
+  if (!plot_error.empty()) h << "<p><b>No figures:</b> " << html_escape(plot_error) << "</p>\n";
   if (!without_values.empty() && !rows.empty()) {
     h << "<p>No point has a value of";
     for (std::size_t i = 0; i < without_values.size(); ++i)
-      h << (i ? ", " : " ") << html(without_values[i]);
+      h << (i ? ", " : " ") << html_escape(without_values[i]);
     h << " (no figure).</p>\n";
   }
   for (const Figure& f : figs)
     if (fs::exists(f.png))
-      h << "<figure><img src=\"plots/" << html(f.png.filename().string()) << "\"><figcaption>"
-        << html(f.title) << " (mean over the other axes)</figcaption></figure>\n";
+      h << "<figure><img src=\"plots/" << html_escape(f.png.filename().string())
+        << "\"><figcaption>" << html_escape(f.title)
+        << " (mean over the other axes)</figcaption></figure>\n";
   h << "<h2>Table</h2>\n" << table_html(m, rows) << "</body></html>\n";
   write_file_atomic(dir / "report.html", h.str());
   return dir / "report.html";

@@ -5,6 +5,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/formats/csv.hpp>
 #include <lb/scenarios/sweep.hpp>
 #include <sstream>
 
@@ -15,17 +16,6 @@ namespace lb {
 namespace fs = std::filesystem;
 using nlohmann::json;
 namespace {
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (char c : line) {
-    if (c == ',')
-      out.emplace_back();
-    else if (c != '\r')
-      out.back() += c;
-  }
-  return out;
-}
 
 // Mean LiDAR returns on the target per frame (gt.csv n_points of the target's rows).
 std::optional<double> points_on_target(const fs::path& folder, const std::string& target) {
@@ -61,13 +51,6 @@ std::optional<double> at_path(const json& j, const std::string& dotted) {
   const json* v = find_json_path(j, dotted);
   if (!v || !v->is_number()) return std::nullopt;
   return v->get<double>();
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 std::string fmt(const std::optional<double>& v) {

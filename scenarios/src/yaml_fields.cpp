@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lb/core/read_file.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 
 namespace lb {
@@ -51,8 +52,7 @@ YAML::Node load_yaml_file(const std::string& path) {
     throw ConfigError(
         path, 0, "",
         "larger than " + std::to_string(kMaxYamlBytes >> 20) + " MiB (the limit of a YAML file)");
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string text = read_file(path);
   // A raw nlohmann::json exception (exit 1, after the simulation) was the symptom of both.
   if (text.size() >= 2 &&
       ((text[0] == '\xFF' && text[1] == '\xFE') || (text[0] == '\xFE' && text[1] == '\xFF')))

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <sstream>
 
@@ -253,11 +254,7 @@ McapFile parse_mcap(const std::string& bytes, const std::string& file_label,
 }
 
 McapFile read_mcap(const std::filesystem::path& path, const McapReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path.string(), 0, "", "cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_mcap(ss.str(), path.string(), options);
+  return parse_mcap(read_file(path), path.string(), options);
 }
 
 const McapChannel* find_channel(const McapFile& file, const std::string& topic) {

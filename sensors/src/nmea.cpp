@@ -1,23 +1,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <lb/formats/csv.hpp>
 #include <lb/sensors/nmea.hpp>
 #include <vector>
 
 namespace lb {
 namespace {
-
-std::vector<std::string> split_commas(std::string_view s) {
-  std::vector<std::string> out(1);
-  for (char c : s) {
-    if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
 
 bool to_double(const std::string& s, double& out) {
   if (s.empty()) return false;
@@ -123,7 +112,7 @@ std::optional<GgaFields> parse_gga(std::string_view sentence) {
     return std::nullopt;
   const std::string_view body = sentence.substr(1, star - 1);
   if (nmea_checksum(body) != std::string(sentence.substr(star + 1))) return std::nullopt;
-  const std::vector<std::string> v = split_commas(body);
+  const std::vector<std::string> v = split_fields(body, ',');
   if (v.size() != 15 || v[0].size() != 5 || v[0].substr(2) != "GGA") return std::nullopt;
   GgaFields f;
   if (!parse_time(v[1], f.utc_s_of_day) || !parse_angle(v[2], v[3], 2, f.lat_deg) ||

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/read_file.hpp>
 #include <lb/sim/sumo_net.hpp>
 #include <sstream>
 #include <string>
@@ -116,8 +117,7 @@ PlainXml plain_xml(const Track& t, const std::vector<double>& s_split, const Sum
 }
 
 std::string read_tail(const fs::path& p, size_t max_chars) {
-  std::ifstream in(p);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string s = read_file_if_present(p).value_or("");
   return s.size() > max_chars ? s.substr(s.size() - max_chars) : s;
 }
 

@@ -1,13 +1,12 @@
 #pragma once
-// Small text helpers shared by the report and the comparison: HTML escaping, number cells,
-// base64 for data URIs.
+// Small text helpers shared by the report and the comparison: number cells, base64 for data
+// URIs (HTML escaping is formats' html_escape).
+#include <lb/formats/escape.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 namespace lb::eval {
-
-std::string html_escape(const std::string& s);
 
 // A number with `decimals` places, or "–" for null / a missing key / not a number.
 std::string cell(const nlohmann::json& v, int decimals = 2);

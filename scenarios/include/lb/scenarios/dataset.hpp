@@ -119,10 +119,6 @@ DatasetSummary generate_dataset(const DatasetConfig& config, const std::filesyst
 
 // --- Writers (dataset_files.cpp) ---
 
-// KITTI object class name: Van, Car, Truck, Cyclist (motorbike), Pedestrian.
-std::string kitti_type_of(const std::string& kind);
-ObjectClass object_class_of(const std::string& kind);
-
 // The KITTI camera of the dataset: at the sensor origin, looking along sensor +x
 // (x_cam = -y, y_cam = -z, z_cam = x); R0_rect = I.
 Pose T_cam_velo_dataset();

@@ -24,10 +24,6 @@ struct JunitSuite {
   std::vector<JunitCase> cases;
 };
 
-// Escapes & < > " ' for text and attributes; newlines and tabs become character references
-// (kept in attributes); other control characters, which XML 1.0 forbids, become '?'.
-std::string xml_escape(const std::string& text);
-
 // The whole document: <?xml?><testsuites tests= failures=>, one <testsuite> per suite.
 std::string junit_xml(const std::vector<JunitSuite>& suites);
 

@@ -56,10 +56,9 @@ ExternalDetections read_detections_text(const std::string& text, const std::stri
 // whose name is not a number is an error), kCsv DIR/detections.csv.
 ExternalDetections read_detections(const std::filesystem::path& path, DetectionsFormat format);
 
-// ObjectClass from a lidarbench class name (small_motor ...) or a KITTI type (Car, Van ...).
+// ObjectClass from a lidarbench class name (small_motor ...) or a KITTI type (Car, Van ...;
+// lb/formats/kitti_classes.hpp).
 std::optional<ObjectClass> object_class_from_string(const std::string& s);
-// The KITTI type written for a class (Car, Van, Cyclist, Pedestrian, Misc).
-const char* kitti_type(ObjectClass c);
 
 // The run folder's per-frame context: what the runner gave the Evaluator, without detections.
 struct RunFrames {

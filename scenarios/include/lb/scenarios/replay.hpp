@@ -90,7 +90,6 @@ struct KittiLabel {
 // DontCare lines are dropped. ConfigError naming the file, line and field for a bad line.
 std::vector<KittiLabel> read_kitti_labels(const std::filesystem::path& file);
 
-ObjectClass kitti_class(const std::string& type);  // Car -> small motor, Van/Truck/Tram -> big...
 // The label's box in the LiDAR frame: x_velo = inv(Tr) * inv(R0) * x_cam; centre z = bottom +
 // h/2; yaw_velo = -rotation_y - pi/2.
 Box3 kitti_box_velo(const KittiLabel& label, const KittiCalib& calib);

@@ -411,6 +411,33 @@ TEST(ReplayConfig, YamlFieldsWithLines) {
   }
 }
 
+// detect --config reads its detector block with the scenarios' reader: a relative model path is
+// the config file's folder's (it was the working directory's), bad params fail at load, and a
+// plugin is refused by name.
+TEST(ReplayConfig, DetectorBlockAsAScenarioReadsIt) {
+  const fs::path d = fresh_dir("config_block");
+  fs::copy_file(fs::path(LB_SOURCE_DIR) / "models" / "fcnn_compact.onnx", d / "mine.onnx");
+  write_text(d / "fcnn.yaml", "detector:\n  name: fcnn\n  params: {model: mine.onnx}\n");
+  lb::ReplayOptions o;
+  lb::read_replay_config((d / "fcnn.yaml").string(), o);
+  EXPECT_EQ(o.params.at("model"), (d / "mine.onnx").lexically_normal().string());
+  const auto error_line = [&](const std::string& name, const std::string& text) -> std::string {
+    write_text(d / name, text);
+    try {
+      lb::read_replay_config((d / name).string(), o);
+    } catch (const lb::ConfigError& e) {
+      return std::to_string(e.line()) + " " + e.field() + ": " + e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_NE(error_line("bad.yaml", "detector:\n  name: geometric\n  params: {cell_size_m: nan}\n")
+                .find("cell_size_m: 'nan' is not a number"),
+            std::string::npos);
+  const std::string plugin = error_line("plugin.yaml", "detector:\n  name: x\n  plugin: libx.so\n");
+  EXPECT_EQ(plugin.substr(0, 18), "3 detector.plugin:") << plugin;
+  EXPECT_NE(plugin.find("built-in detectors only"), std::string::npos) << plugin;
+}
+
 // The built binary: exit 2 and no output folder for each bad input.
 TEST(ReplayCli, BadInputsExitTwoWithoutOutput) {
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";

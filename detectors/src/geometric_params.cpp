@@ -1,29 +1,21 @@
 // DetectorParams (flat string map) -> GeometricConfig.
 #include <cmath>
 #include <lb/core/limits.hpp>
+#include <lb/detectors/detector_params.hpp>
 #include <lb/detectors/geometric.hpp>
 #include <lb/detectors/roi_filter.hpp>
-#include <limits>
 #include <stdexcept>
-#include <variant>
 
 namespace lb {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct Spec {
-  const char* key;
-  std::variant<double*, int*, bool*, std::uint64_t*, LShapeCriterion*> target;
-  double min = 0.0;  // inclusive bounds on numbers
-  double max = kInf;
-};
-
-std::vector<Spec> specs(GeometricConfig& c, bool lshape) {
+// The parameters of geometric (and, with lshape, geometric_lshape), each into its config field
+// (whose value before parsing is the default).
+std::vector<ParamSpec> specs(GeometricConfig& c, bool lshape, std::string& roi) {
   auto& g = c.ground;
   auto& r = c.grid;
   auto& t = c.tracker;
-  std::vector<Spec> s = {
+  std::vector<ParamSpec> s = {
       {"ground_segments", &g.segments, 1, 1000},
       {"ground_lpr_count", &g.lpr_count, 1, 1e6},
       {"ground_seed_threshold_m", &g.seed_threshold_m, 0, 100},
@@ -55,64 +47,20 @@ std::vector<Spec> specs(GeometricConfig& c, bool lshape) {
       {"track_initial_velocity_std_mps", &t.initial_velocity_std_mps, 1e-4, 1000},
       {"track_confirm_hits", &t.confirm_hits, 1, 1000},
       {"track_max_misses", &t.max_misses, 0, 1000},
+      {"roi", &roi},  // a word (roi_filter.hpp), parsed after the table
   };
   if (lshape) {
     s.push_back({"carry_box_size", &t.carry_box_size});
     s.push_back({"track_heading_min_speed_mps", &t.heading_min_speed_mps, 0, 1000});
     s.push_back({"lshape_angle_step_deg", &c.lshape.angle_step_deg, 0.01, 45});
     s.push_back({"lshape_refine_step_deg", &c.lshape.refine_step_deg, 0, 45});
-    s.push_back({"lshape_criterion", &c.lshape.criterion});
+    s.push_back(param_choice(
+        "lshape_criterion", &c.lshape.criterion,
+        {{"variance", LShapeCriterion::kVariance}, {"closeness", LShapeCriterion::kCloseness}}));
     s.push_back({"lshape_coarse_max_points", &c.lshape.coarse_max_points, 2, 1e9});
     s.push_back({"lshape_closeness_d0_m", &c.lshape.closeness_min_distance_m, 1e-6, 10});
   }
   return s;
-}
-
-double parse_number(const std::string& key, const std::string& text, double lo, double hi) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(key + ": '" + text + "' is not a number");
-  if (v < lo || v > hi)
-    throw std::invalid_argument(key + ": " + text + " outside [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
-  return v;
-}
-
-void assign(const Spec& s, const std::string& text) {
-  const std::string key = s.key;
-  if (auto* d = std::get_if<double*>(&s.target)) {
-    **d = parse_number(key, text, s.min, s.max);
-  } else if (auto* i = std::get_if<int*>(&s.target)) {
-    const double v = parse_number(key, text, s.min, s.max);
-    if (v != std::floor(v)) throw std::invalid_argument(key + ": '" + text + "' is not an integer");
-    **i = static_cast<int>(v);
-  } else if (auto* u = std::get_if<std::uint64_t*>(&s.target)) {
-    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
-      throw std::invalid_argument(key + ": '" + text + "' is not a non-negative integer");
-    **u = std::stoull(text);
-  } else if (auto* b = std::get_if<bool*>(&s.target)) {
-    if (text == "true" || text == "True" || text == "yes" || text == "on" || text == "1") {
-      **b = true;
-    } else if (text == "false" || text == "False" || text == "no" || text == "off" || text == "0") {
-      **b = false;
-    } else {
-      throw std::invalid_argument(key + ": '" + text + "' is not a boolean");
-    }
-  } else if (auto* c = std::get_if<LShapeCriterion*>(&s.target)) {
-    if (text == "variance") {
-      **c = LShapeCriterion::kVariance;
-    } else if (text == "closeness") {
-      **c = LShapeCriterion::kCloseness;
-    } else {
-      throw std::invalid_argument(key + ": '" + text + "' is not 'variance' or 'closeness'");
-    }
-  }
 }
 
 // The occupancy grid's per-cell arrays (counts, threshold, occupied, labels: 9 bytes) and the
@@ -139,18 +87,9 @@ GeometricConfig parse_geometric_params(const DetectorParams& params, bool lshape
   GeometricConfig config;
   config.use_lshape = lshape;
   config.tracker.carry_box_size = lshape;
-  const std::vector<Spec> table = specs(config, lshape);
-  for (const auto& [key, text] : params) {
-    if (key == "roi") {  // a word, not a number: outside the table
-      config.roi_track = parse_roi_param(text);
-      continue;
-    }
-    const Spec* spec = nullptr;
-    for (const auto& s : table)
-      if (key == s.key) spec = &s;
-    if (!spec) throw std::invalid_argument(key + ": unknown parameter");
-    assign(*spec, text);
-  }
+  std::string roi;
+  apply_params(specs(config, lshape, roi), params);
+  if (params.count("roi")) config.roi_track = parse_roi_param(roi);
   if (config.grid.max_height_m <= config.grid.min_height_m)
     throw std::invalid_argument("max_height_m: must exceed min_height_m");
   check_grid_size(config.grid);
@@ -159,10 +98,8 @@ GeometricConfig parse_geometric_params(const DetectorParams& params, bool lshape
 
 std::vector<std::string> geometric_param_keys(bool lshape) {
   GeometricConfig scratch;
-  std::vector<std::string> keys;
-  for (const auto& s : specs(scratch, lshape)) keys.emplace_back(s.key);
-  keys.emplace_back("roi");
-  return keys;
+  std::string roi;
+  return param_keys(specs(scratch, lshape, roi));
 }
 
 int confirmation_sweeps(const std::string& name, const DetectorParams& params) {

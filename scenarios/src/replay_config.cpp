@@ -1,4 +1,5 @@
 // The --config YAML of `lidarbench detect` (docs/replay.md).
+#include <lb/scenarios/detector_yaml.hpp>
 #include <lb/scenarios/replay.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 
@@ -9,22 +10,13 @@ void read_replay_config(const std::string& file, ReplayOptions& out) {
   const Fields f(root, file);
   out.config_file = file;
   if (f.has("detector")) {
-    const Fields d = f.child("detector");
-    d.req("name", out.detector);
-    if (!detector_registry().has(out.detector)) d.fail("name", "unknown detector");
-    if (d.has("params")) {
-      const YAML::Node p = d.node("params");
-      if (!p.IsMap()) d.fail("params", "must be a map of key: value");
-      const Fields pf(p, file, d.field("params"));
-      for (const auto& kv : p) {
-        // A complex key ({a: 1}: x) has no string form: a config error, not a YAML exception.
-        if (!kv.first.IsScalar()) pf.fail("", "keys must be plain names");
-        const std::string key = kv.first.Scalar();
-        if (!kv.second.IsScalar()) pf.fail(key, "must be a scalar");
-        out.params[key] = kv.second.Scalar();
-      }
-    }
-    d.finish();
+    const Fields block = f.child("detector");
+    const DetectorSpec d = read_detector_block(block);
+    // detect runs the built-in detectors (a scenario's detectors: list also loads plugins).
+    if (!d.plugin.empty()) block.fail("plugin", "detect runs built-in detectors only");
+    check_detector(block, "name", d);
+    out.detector = d.name;
+    out.params = d.params;
   }
   f.opt("sensor", out.sensor);
   double h = 0.0;

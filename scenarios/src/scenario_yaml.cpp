@@ -2,6 +2,7 @@
 #include <lb/detectors/detector.hpp>
 #include <lb/detectors/plugin.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/scenarios/detector_yaml.hpp>
 #include <lb/scenarios/evaluation_yaml.hpp>
 #include <lb/scenarios/gnss_yaml.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
@@ -158,32 +159,6 @@ Track load_scenario_track(const Fields& f, const std::string& name) {
   f.fail("track", "no track '" + name + "' (" + path + ": no such file)");
 }
 
-// Every detector must exist and accept its parameters before anything runs.
-void check_detector(const Fields& f, const std::string& field, const DetectorSpec& d) {
-  if (!d.plugin.empty()) {
-    try {
-      check_detector_plugin(d.plugin);
-      load_detector_plugin(d.plugin, d.name, d.params);
-    } catch (const std::exception& e) {
-      f.fail(field, e.what());
-    }
-    return;
-  }
-  if (!detector_registry().has(d.name)) {
-    std::string names;
-    for (const std::string& n : detector_registry().names())
-      names += (names.empty() ? "" : ", ") + n;
-    f.fail(field, "unknown detector '" + d.name + "' (built in: " + names + "; or plugin: FILE)");
-  }
-  try {
-    detector_registry().create(d.name, d.params);
-  } catch (const std::invalid_argument& e) {
-    f.fail(field, e.what());
-  } catch (const std::exception& e) {
-    f.fail(field, std::string("detector '") + d.name + "': " + e.what());
-  }
-}
-
 void read_detectors(const Fields& f, ScenarioConfig& cfg) {
   const YAML::Node list = f.node("detectors");
   if (!list) return;
@@ -193,27 +168,7 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
     if (list[i].IsScalar()) {
       d.name = list[i].as<std::string>();
     } else {
-      const Fields df = f.element("detectors", i);
-      df.req("name", d.name).opt("plugin", d.plugin);
-      const YAML::Node params = df.node("params");
-      if (params && !params.IsMap()) df.fail("params", "expected a mapping");
-      for (auto it = params.begin(); params && it != params.end(); ++it) {
-        // A complex key (`? [a, b]`) would escape as YAML::BadConversion (exit 1).
-        if (!it->first.IsScalar()) df.fail("params", "keys must be plain names");
-        if (!it->second.IsScalar())
-          df.fail("params." + it->first.as<std::string>(), "expected a scalar");
-        d.params[it->first.as<std::string>()] = it->second.as<std::string>();
-      }
-      // Model files are named relative to the scenario file, so a run works from any folder
-      // (once, after all params: resolving inside the loop re-prefixed a relative path per key).
-      for (const char* key : {"model", "weights"}) {
-        const auto p = d.params.find(key);
-        if (p != d.params.end() && std::filesystem::path(p->second).is_relative())
-          p->second = (std::filesystem::path(f.file()).parent_path() / p->second)
-                          .lexically_normal()
-                          .string();
-      }
-      df.finish();
+      d = read_detector_block(f.element("detectors", i));
     }
     check_detector(f, "detectors", d);
     // Each detector writes detections/NAME.jsonl and a results.json entry under its name.

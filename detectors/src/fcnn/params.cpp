@@ -3,41 +3,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <lb/core/limits.hpp>
+#include <lb/detectors/detector_params.hpp>
 #include <lb/detectors/fcnn_detector.hpp>
 #include <lb/detectors/roi_filter.hpp>
-#include <set>
 #include <stdexcept>
 #include <vector>
 
 namespace lb {
 namespace {
-
-double to_double(const std::string& key, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != v.size() || !std::isfinite(d))
-    throw std::invalid_argument(key + ": '" + v + "' is not a number");
-  return d;
-}
-
-int to_int(const std::string& key, const std::string& v) {
-  const double d = to_double(key, v);
-  // Range first: casting 1e300 to int is undefined behaviour.
-  if (!(d >= -1e9 && d <= 1e9) || d != std::floor(d))
-    throw std::invalid_argument(key + ": '" + v + "' is not an integer");
-  return static_cast<int>(d);
-}
-
-bool to_bool(const std::string& key, const std::string& v) {
-  if (v == "true") return true;
-  if (v == "false") return false;
-  throw std::invalid_argument(key + ": '" + v + "' is not true or false");
-}
 
 // A default model file `rel` (models/...): under $LB_SOURCE_DIR when set, else under the source
 // tree the binary was built from (as tracks and sensor models are found), else the working
@@ -61,47 +34,41 @@ std::string default_model(FcnnVariant variant) {
   return default_model_file(std::string("models/fcnn_") + to_string(variant) + ".onnx");
 }
 
-void parse_choices(FcnnConfig& c, const DetectorParams& p) {
-  if (auto it = p.find("variant"); it != p.end()) {
-    if (it->second == "full")
-      c.variant = FcnnVariant::kFull;
-    else if (it->second == "compact")
-      c.variant = FcnnVariant::kCompact;
-    else
-      throw std::invalid_argument("variant: '" + it->second + "' is not full or compact");
-  }
-  if (auto it = p.find("box"); it != p.end()) {
-    if (it->second == "min_area")
-      c.box = FcnnBoxMode::kMinArea;
-    else if (it->second == "heading")
-      c.box = FcnnBoxMode::kHeading;
-    else if (it->second == "amodal")
-      c.box = FcnnBoxMode::kAmodal;
-    else
-      throw std::invalid_argument("box: '" + it->second + "' is not min_area, heading or amodal");
-  }
-  if (auto it = p.find("backend"); it != p.end()) {
-    if (it->second == "opencv")
-      c.backend = FcnnBackend::kOpenCvCpu;
-    else if (it->second == "cuda")
-      c.backend = FcnnBackend::kCuda;
-    else if (it->second == "onednn")
-      c.backend = FcnnBackend::kOneDnn;
-    else
-      throw std::invalid_argument("backend: '" + it->second + "' is not onednn, opencv or cuda");
-  }
-  if (auto it = p.find("precision"); it != p.end()) {
-    if (it->second == "fp32")
-      c.precision = FcnnPrecision::kFp32;
-    else if (it->second == "bf16")
-      c.precision = FcnnPrecision::kBf16;
-    else if (it->second == "auto")
-      c.precision = FcnnPrecision::kAuto;
-    else
-      throw std::invalid_argument("precision: '" + it->second + "' is not fp32, bf16 or auto");
-  }
-  if (c.precision == FcnnPrecision::kBf16 && c.backend != FcnnBackend::kOneDnn)
-    throw std::invalid_argument("precision: '" + p.at("precision") + "' needs backend: onednn");
+// The fcnn detector's parameters, each into its config field (whose value before parsing is the
+// default); `roi` is a word (roi_filter.hpp), parsed after the table.
+std::vector<ParamSpec> specs(FcnnConfig& c, std::string& roi) {
+  return {
+      {"model", &c.model_path},
+      {"weights", &c.weights_path},
+      param_choice("variant", &c.variant,
+                   {{"full", FcnnVariant::kFull}, {"compact", FcnnVariant::kCompact}}),
+      {"grid", &c.grid.cells},
+      {"range_m", &c.grid.range_m},
+      {"channels", &c.grid.channels},
+      {"min_z_m", &c.grid.min_z_m},
+      {"max_z_m", &c.grid.max_z_m},
+      {"objectness_thresh", &c.cluster.objectness_thresh},
+      {"confidence_thresh", &c.cluster.confidence_thresh},
+      {"height_thresh_m", &c.cluster.height_thresh_m},
+      {"min_points", &c.cluster.min_points},
+      {"use_all_grids", &c.cluster.use_all_grids},
+      param_choice("box", &c.box,
+                   {{"min_area", FcnnBoxMode::kMinArea},
+                    {"heading", FcnnBoxMode::kHeading},
+                    {"amodal", FcnnBoxMode::kAmodal}}),
+      param_choice("backend", &c.backend,
+                   {{"onednn", FcnnBackend::kOneDnn},
+                    {"opencv", FcnnBackend::kOpenCvCpu},
+                    {"cuda", FcnnBackend::kCuda}}),
+      param_choice("precision", &c.precision,
+                   {{"fp32", FcnnPrecision::kFp32},
+                    {"bf16", FcnnPrecision::kBf16},
+                    {"auto", FcnnPrecision::kAuto}}),
+      {"threads", &c.threads, 0, kMaxThreads},
+      {"mirror_passes", &c.mirror_passes},
+      {"min_height_m", &c.min_height_m, 0, 10},
+      {"roi", &roi},
+  };
 }
 
 }  // namespace
@@ -114,57 +81,16 @@ void validate_mirror_passes(const FcnnConfig& c) {
 }
 
 FcnnConfig parse_fcnn_params(const DetectorParams& p) {
-  static const std::set<std::string> known = {"model",
-                                              "weights",
-                                              "variant",
-                                              "grid",
-                                              "range_m",
-                                              "channels",
-                                              "min_z_m",
-                                              "max_z_m",
-                                              "objectness_thresh",
-                                              "confidence_thresh",
-                                              "height_thresh_m",
-                                              "min_points",
-                                              "use_all_grids",
-                                              "box",
-                                              "backend",
-                                              "precision",
-                                              "threads",
-                                              "mirror_passes",
-                                              "min_height_m",
-                                              "roi"};
-  for (const auto& [key, value] : p)
-    if (!known.count(key)) throw std::invalid_argument(key + ": unknown fcnn parameter");
   FcnnConfig c;
-  parse_choices(c, p);
-  const auto get = [&](const char* key, auto& field, auto convert) {
-    if (auto it = p.find(key); it != p.end()) field = convert(key, it->second);
-  };
-  get("grid", c.grid.cells, to_int);
-  get("range_m", c.grid.range_m, to_double);
-  get("channels", c.grid.channels, to_int);
-  get("min_z_m", c.grid.min_z_m, to_double);
-  get("max_z_m", c.grid.max_z_m, to_double);
-  get("objectness_thresh", c.cluster.objectness_thresh, to_double);
-  get("confidence_thresh", c.cluster.confidence_thresh, to_double);
-  get("height_thresh_m", c.cluster.height_thresh_m, to_double);
-  get("min_points", c.cluster.min_points, to_int);
-  get("use_all_grids", c.cluster.use_all_grids, to_bool);
-  get("threads", c.threads, to_int);
-  get("mirror_passes", c.mirror_passes, to_int);
-  get("min_height_m", c.min_height_m, to_double);
-  if (!(c.min_height_m >= 0.0 && c.min_height_m <= 10.0))
-    throw std::invalid_argument("min_height_m: must be in [0, 10] m");
-  if (auto it = p.find("roi"); it != p.end()) c.roi_track = parse_roi_param(it->second);
+  c.model_path.clear();  // "" = the variant's shipped model (below)
+  std::string roi;
+  apply_params(specs(c, roi), p, "unknown fcnn parameter");
+  if (c.precision == FcnnPrecision::kBf16 && c.backend != FcnnBackend::kOneDnn)
+    throw std::invalid_argument("precision: '" + p.at("precision") + "' needs backend: onednn");
+  if (p.count("roi")) c.roi_track = parse_roi_param(roi);
   validate(c.grid);
   validate_mirror_passes(c);
-  if (c.threads < 0 || c.threads > kMaxThreads)
-    throw std::invalid_argument("threads: must be in [0, " + std::to_string(kMaxThreads) + "]");
-  if (auto it = p.find("weights"); it != p.end()) c.weights_path = it->second;
-  const auto model = p.find("model");
-  c.model_path =
-      model != p.end() && !model->second.empty() ? model->second : default_model(c.variant);
+  if (c.model_path.empty()) c.model_path = default_model(c.variant);
   return c;
 }
 

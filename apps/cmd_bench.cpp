@@ -1,14 +1,10 @@
-// `lidarbench bench`: each suite runs as a child process (fork + execv) with
-// --benchmark_format=json on stdout, pinned with sched_setaffinity to the cores its figures are
+// `lidarbench bench`: each suite runs as a child process (lb::spawn_child, as ci and sweep) with
+// --benchmark_format=json on stdout, pinned (SpawnOptions::cpus) to the cores its figures are
 // defined on (one core, two for the FCNN); the default scenario runs as `lidarbench run` and its
 // peak memory is the child's own ru_maxrss from wait4 (not RUSAGE_CHILDREN, which would be the
 // largest of all the suites).
 #include "cmd_bench.hpp"
 
-#include <fcntl.h>
-#include <sched.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -17,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
+#include <lb/core/child_process.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/read_file.hpp>
 #include <lb/detectors/fcnn_config.hpp>
@@ -44,45 +41,20 @@ struct ChildResult {
   double peak_rss_mib = 0.0;  // the child's ru_maxrss [MiB]
 };
 
-// The first `n` CPUs this process may run on (fewer when fewer are allowed); empty = no pinning.
-cpu_set_t first_cpus(int n, bool* ok) {
-  cpu_set_t allowed, chosen;
-  CPU_ZERO(&chosen);
-  *ok = sched_getaffinity(0, sizeof allowed, &allowed) == 0 && n > 0;
-  for (int c = 0, taken = 0; *ok && c < CPU_SETSIZE && taken < n; ++c)
-    if (CPU_ISSET(c, &allowed)) CPU_SET(c, &chosen), ++taken;
-  return chosen;
-}
-
-// Runs argv[0] with argv, stdout to `stdout_file` ("" = inherited), on `cpus` cores (0 = all).
+// Runs argv[0] with argv, stdout to `stdout_file` ("" = inherited, stderr always is), on `cpus`
+// cores (0 = all), in this process's group (Ctrl-C stops the benchmark too).
 ChildResult run_child(const std::vector<std::string>& argv, const fs::path& stdout_file, int cpus) {
-  bool pin = false;
-  const cpu_set_t set = first_cpus(cpus, &pin);
-  std::vector<char*> cargv;
-  for (const std::string& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  std::fflush(stdout);
-  std::fflush(stderr);
+  SpawnOptions o;
+  o.log_path = stdout_file.string();
+  o.stderr_to_log = false;
+  o.own_group = false;
+  o.cpus = cpus;
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid < 0) throw RuntimeError("bench: fork failed for " + argv[0]);
-  if (pid == 0) {
-    if (pin) sched_setaffinity(0, sizeof set, &set);
-    if (!stdout_file.empty()) {
-      const int fd = ::open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0) _exit(126);
-      ::close(fd);
-    }
-    execv(cargv[0], cargv.data());
-    _exit(127);
-  }
-  int status = 0;
-  rusage ru{};
-  if (wait4(pid, &status, 0, &ru) != pid) throw RuntimeError("bench: wait4 failed for " + argv[0]);
+  const ChildPoll p = wait_child(spawn_child(argv, o, "bench"));
   ChildResult r;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.peak_rss_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.peak_rss_mib = p.max_rss_mb;
+  r.exit_code = p.exit_code;
   return r;
 }
 

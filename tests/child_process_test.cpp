@@ -9,7 +9,7 @@
 #include <sstream>
 #include <thread>
 
-#include "../scenarios/src/child_process.hpp"
+#include <lb/core/child_process.hpp>
 
 namespace fs = std::filesystem;
 
@@ -18,11 +18,11 @@ namespace {
 const fs::path kDir = fs::temp_directory_path() / ("lb_child_test_" + std::to_string(::getpid()));
 
 // Polls until the child ends (or 20 s pass, which fails the test).
-lb::detail::ChildPoll wait_for(pid_t pid, double timeout_s) {
+lb::ChildPoll wait_for(pid_t pid, double timeout_s) {
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const lb::detail::ChildPoll p = lb::detail::poll_child(pid, s, timeout_s);
+    const lb::ChildPoll p = lb::poll_child(pid, s, timeout_s);
     if (p.ended || s > 20.0) return p;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -38,9 +38,9 @@ std::string read_all(const fs::path& f) {
 TEST(ChildProcess, OutputGoesToTheLogAndTheExitCodeComesBack) {
   fs::create_directories(kDir);
   const fs::path log = kDir / "a.log";
-  const pid_t pid = lb::detail::spawn_logged({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"},
-                                             log.string(), "test");
-  const lb::detail::ChildPoll p = wait_for(pid, 0.0);
+  const pid_t pid =
+      lb::spawn_child({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, {log.string()}, "test");
+  const lb::ChildPoll p = wait_for(pid, 0.0);
   ASSERT_TRUE(p.ended);
   EXPECT_FALSE(p.timed_out);
   EXPECT_EQ(p.exit_code, 3);
@@ -50,8 +50,7 @@ TEST(ChildProcess, OutputGoesToTheLogAndTheExitCodeComesBack) {
 
 TEST(ChildProcess, AMissingProgramExits127) {
   fs::create_directories(kDir);
-  const pid_t pid =
-      lb::detail::spawn_logged({"/no/such/program"}, (kDir / "b.log").string(), "test");
+  const pid_t pid = lb::spawn_child({"/no/such/program"}, {(kDir / "b.log").string()}, "test");
   EXPECT_EQ(wait_for(pid, 0.0).exit_code, 127);
   fs::remove_all(kDir);
 }
@@ -60,12 +59,12 @@ TEST(ChildProcess, AMissingProgramExits127) {
 TEST(ChildProcess, TimeoutKillsTheChildAndItsGroup) {
   fs::create_directories(kDir);
   const fs::path pidfile = kDir / "grandchild.pid";
-  const pid_t pid = lb::detail::spawn_logged(
-      {"/bin/sh", "-c", "sleep 30 & echo $! > " + pidfile.string() + "; wait"},
-      (kDir / "c.log").string(), "test");
+  const pid_t pid =
+      lb::spawn_child({"/bin/sh", "-c", "sleep 30 & echo $! > " + pidfile.string() + "; wait"},
+                      {(kDir / "c.log").string()}, "test");
   while (!fs::exists(pidfile) || fs::file_size(pidfile) == 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const lb::detail::ChildPoll p = wait_for(pid, 0.3);
+  const lb::ChildPoll p = wait_for(pid, 0.3);
   ASSERT_TRUE(p.ended);
   EXPECT_TRUE(p.timed_out);
   EXPECT_EQ(p.exit_code, 128 + 9);
@@ -82,19 +81,19 @@ TEST(ChildProcess, TimeoutKillsTheChildAndItsGroup) {
 }
 
 TEST(ChildProcess, DecodesSignals) {
-  EXPECT_EQ(lb::detail::decode_status(0), 0);
-  EXPECT_EQ(lb::detail::decode_status(3 << 8), 3);
-  EXPECT_EQ(lb::detail::decode_status(9), 128 + 9);  // killed by SIGKILL
+  EXPECT_EQ(lb::decode_status(0), 0);
+  EXPECT_EQ(lb::decode_status(3 << 8), 3);
+  EXPECT_EQ(lb::decode_status(9), 128 + 9);  // killed by SIGKILL
 }
 
 // The cost of a child: its CPU time and peak memory come back with its status (wait4).
 TEST(ChildProcess, CpuTimeAndPeakMemoryComeBack) {
   fs::create_directories(kDir);
   // A busy loop of a few tenths of a second of CPU.
-  const pid_t pid = lb::detail::spawn_logged(
-      {"/bin/sh", "-c", "i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done"},
-      (kDir / "d.log").string(), "test");
-  const lb::detail::ChildPoll p = wait_for(pid, 0.0);
+  const pid_t pid =
+      lb::spawn_child({"/bin/sh", "-c", "i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done"},
+                      {(kDir / "d.log").string()}, "test");
+  const lb::ChildPoll p = wait_for(pid, 0.0);
   ASSERT_TRUE(p.ended);
   EXPECT_EQ(p.exit_code, 0);
   EXPECT_GT(p.cpu_s, 0.05);
@@ -105,15 +104,15 @@ TEST(ChildProcess, CpuTimeAndPeakMemoryComeBack) {
 TEST(ChildProcess, TheLastLinesOfALog) {
   fs::create_directories(kDir);
   const fs::path log = kDir / "e.log";
-  EXPECT_EQ(lb::detail::last_log_line(log.string()), "");  // no file yet
+  EXPECT_EQ(lb::last_log_line(log.string()), "");  // no file yet
   std::ofstream(log) << "first\nsecond\r\nrun x: 1/3 sim s\n\n";
-  EXPECT_EQ(lb::detail::last_log_line(log.string()), "run x: 1/3 sim s");
-  EXPECT_EQ(lb::detail::last_log_line(log.string(), 8), "run x...");
-  EXPECT_EQ(lb::detail::tail_lines(log.string(), 2), "run x: 1/3 sim s\n\n");
-  EXPECT_EQ(lb::detail::latest_log_lines({log.string(), (kDir / "none").string(), log.string()}),
+  EXPECT_EQ(lb::last_log_line(log.string()), "run x: 1/3 sim s");
+  EXPECT_EQ(lb::last_log_line(log.string(), 8), "run x...");
+  EXPECT_EQ(lb::tail_lines(log.string(), 2), "run x: 1/3 sim s\n\n");
+  EXPECT_EQ(lb::latest_log_lines({log.string(), (kDir / "none").string(), log.string()}),
             "run x: 1/3 sim s | run x: 1/3 sim s");
   std::ofstream(log) << std::string(10000, 'a') << "\nlast";  // only the end is read
-  EXPECT_EQ(lb::detail::last_log_line(log.string()), "last");
+  EXPECT_EQ(lb::last_log_line(log.string()), "last");
   fs::remove_all(kDir);
 }
 

@@ -65,7 +65,7 @@ std::vector<BadCase> crash_and_memory_cases() {
       sensor("vertical_offset_1e300", with(kSpec, "[0.001, 0.0, 0.0, -0.001]", "[1e300, 0, 0, 0]"),
              ":3: field 'vertical_offset_m': offsets must be in [-1, 1] m"),
       scenario("fcnn_threads_100000", detectors_with("[{name: fcnn, params: {threads: 100000}}]"),
-               ":19: field 'detectors': threads: must be in [0, 256]"),
+               ":19: field 'detectors': threads: 100000 outside [0, 256]"),
       // 2. memory without bound.
       {"pcd_compressed_claims_4gb",
        "detect {C}/c.pcd --detector geometric --out {D}",

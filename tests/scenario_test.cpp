@@ -166,6 +166,22 @@ TEST(Scenario, ValidFileFillsTheConfig) {
   EXPECT_EQ(c.vehicles[0].timeline[0].kind, lb::BehaviourKind::kFollow);
 }
 
+// The track is loaded once, by the loader, and kept: the runner and `lidar --time` take that one;
+// a config built in code has none and gets its track by name.
+TEST(Scenario, TrackLoadedOnceAndKept) {
+  const lb::ScenarioConfig c = lb::load_scenario_file(write_temp("track.yaml", kValid));
+  ASSERT_NE(c.track_loaded, nullptr);
+  EXPECT_EQ(lb::scenario_track(c), c.track_loaded);  // the same object, not a second load
+  lb::ScenarioConfig in_code;
+  in_code.track = c.track;
+  ASSERT_EQ(in_code.track_loaded, nullptr);
+  const auto loaded = lb::scenario_track(in_code);
+  ASSERT_NE(loaded, nullptr);
+  EXPECT_DOUBLE_EQ(loaded->length_m(), c.track_loaded->length_m());
+  in_code.track = "no_such_track";
+  EXPECT_THROW(lb::scenario_track(in_code), lb::ConfigError);
+}
+
 TEST(Scenario, UnknownKeyNamesFileLineAndField) {
   const std::string e = error_of("duration_s: 10", "duration_s: 10\ncolour: red");
   EXPECT_NE(e.find("bad.yaml:5: field 'colour': unknown key"), std::string::npos) << e;

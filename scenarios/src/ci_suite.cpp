@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <lb/core/child_process.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/ci_suite.hpp>
@@ -12,8 +13,6 @@
 #include <map>
 #include <sstream>
 #include <thread>
-
-#include "child_process.hpp"
 
 namespace lb {
 namespace fs = std::filesystem;
@@ -52,8 +51,8 @@ pid_t spawn(const std::string& exe, const CiScenario& s, const fs::path& run_dir
   fs::remove(run_dir / eval::kResultsJson);
   fs::remove(run_dir / "junit.xml");
   // Not --quiet: the run's progress lines go to its log, and the suite's line shows the latest.
-  return detail::spawn_logged({exe, "run", s.file, "--out", run_dir.string()},
-                              (run_dir / "ci.log").string(), "ci");
+  return spawn_child({exe, "run", s.file, "--out", run_dir.string()},
+                     {(run_dir / "ci.log").string()}, "ci");
 }
 
 // After the process ended: assertions from results.json and the verdict.
@@ -81,7 +80,7 @@ void judge(CiRunResult& r, const fs::path& run_dir) {
   else if (r.run_ok)
     r.failure.clear();
   r.passed = r.run_ok && !any_failed;
-  r.log_tail = detail::tail_lines((run_dir / "ci.log").string(), 20);
+  r.log_tail = tail_lines((run_dir / "ci.log").string(), 20);
 }
 
 void print_done(const CiRunResult& r, std::size_t done, std::size_t total) {
@@ -97,7 +96,7 @@ void reap(std::vector<Child>& running, std::vector<CiRunResult>& runs, const CiO
   for (auto it = running.begin(); it != running.end();) {
     CiRunResult& r = runs[it->index];
     const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
-    const detail::ChildPoll p = detail::poll_child(it->pid, elapsed, opt.timeout_s);
+    const ChildPoll p = poll_child(it->pid, elapsed, opt.timeout_s);
     if (!p.ended) {
       ++it;
       continue;
@@ -154,7 +153,7 @@ CiReport run_ci_suite(const std::vector<CiScenario>& scenarios, const CiOptions&
       std::vector<std::string> logs;
       for (const Child& c : running)
         logs.push_back((opt.out_dir / scenarios[c.index].name / "ci.log").string());
-      progress.update(static_cast<double>(done), detail::latest_log_lines(logs));
+      progress.update(static_cast<double>(done), latest_log_lines(logs));
     }
     if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

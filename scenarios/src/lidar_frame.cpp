@@ -1,7 +1,7 @@
 #include <cmath>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/lidar_frame.hpp>
-#include <lb/scenarios/track_yaml.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sim/sumo_net.hpp>
 
 #include "lidar_stage.hpp"
@@ -13,7 +13,8 @@ LidarFrame capture_lidar_frame(const ScenarioConfig& cfg, double t_s,
                                const std::filesystem::path& work_dir) {
   if (!(t_s >= 0.0 && t_s <= cfg.duration_s))
     throw ConfigError(cfg.file, 0, "--time", "outside the scenario's [0, duration_s]");
-  const Track track = load_track(cfg.track);
+  const std::shared_ptr<const Track> loaded = scenario_track(cfg);
+  const Track& track = *loaded;
   const SumoNet net = build_sumo_net(track, (work_dir / "sumo").string());
   Traffic traffic(track, {net.net_file, net.edge_ids, net.edge_start_s_m}, cfg.traffic,
                   cfg.vehicles);

@@ -14,7 +14,7 @@
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/run_folder.hpp>
 #include <lb/scenarios/runner.hpp>
-#include <lb/scenarios/track_yaml.hpp>
+#include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sim/sumo_net.hpp>
 #include <lb/sim/traffic.hpp>
 #include <memory>
@@ -91,7 +91,8 @@ class Run {
       : cfg_(cfg),
         should_stop_(opt.should_stop),
         on_tick_(opt.on_tick),
-        track_(load_track(cfg.track)),
+        track_ptr_(scenario_track(cfg)),
+        track_(*track_ptr_),
         folder_(opt.out_dir, {{"scenario", cfg.name},
                               {"seed", cfg.seed},
                               {"version", "0.1.0"},
@@ -266,7 +267,8 @@ class Run {
   const ScenarioConfig& cfg_;
   std::function<bool()> should_stop_;
   std::function<void(double)> on_tick_;
-  Track track_;
+  std::shared_ptr<const Track> track_ptr_;  // loaded once, by the scenario's loader
+  const Track& track_;
   RunFolder folder_;
   CsvFile trajectories_;
   CsvFile phases_;

@@ -230,6 +230,11 @@ void check_references(const Fields& f, const ScenarioConfig& cfg) {
 
 }  // namespace
 
+std::shared_ptr<const Track> scenario_track(const ScenarioConfig& cfg) {
+  if (cfg.track_loaded) return cfg.track_loaded;
+  return std::make_shared<const Track>(load_track(cfg.track));
+}
+
 ScenarioConfig load_scenario_file(const std::string& path, FieldLog* log) {
   Fields f(load_yaml_file(path), path);
   f.log_to(log);
@@ -242,7 +247,8 @@ ScenarioConfig load_scenario_file(const std::string& path, FieldLog* log) {
   f.opt("ego", cfg.ego).opt("target", cfg.target);
   check_top_level(f, cfg);
   cfg.traffic.seed = cfg.seed;
-  const Track track = load_scenario_track(f, cfg.track);
+  cfg.track_loaded = std::make_shared<const Track>(load_scenario_track(f, cfg.track));
+  const Track& track = *cfg.track_loaded;
   read_start(f, cfg, track);
   const YAML::Node vs = f.node("vehicles");
   if (!vs || !vs.IsSequence() || vs.size() == 0) f.fail("vehicles", "expected a non-empty list");

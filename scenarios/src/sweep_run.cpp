@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
+#include <lb/core/child_process.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/run_folder.hpp>
@@ -17,7 +18,6 @@
 #include <lb/scenarios/yaml_fields.hpp>
 #include <thread>
 
-#include "child_process.hpp"
 #include "sweep_manifest.hpp"
 
 namespace lb {
@@ -57,9 +57,8 @@ fs::path prepare_point(const Study& s, const fs::path& dir, std::size_t i) {
 
 // Not --quiet: the run's progress lines go to its log, and the sweep's line shows the latest.
 pid_t spawn(const std::string& exe, const fs::path& folder) {
-  return detail::spawn_logged(
-      {exe, "run", (folder / "scenario.yaml").string(), "--out", folder.string()},
-      (folder / kSweepLog).string(), "sweep");
+  return spawn_child({exe, "run", (folder / "scenario.yaml").string(), "--out", folder.string()},
+                     {(folder / kSweepLog).string()}, "sweep");
 }
 
 bool folder_complete(const fs::path& folder) {
@@ -115,7 +114,7 @@ void reap(std::vector<Child>& running, SweepReport& rep, const Study& s, const S
   for (auto it = running.begin(); it != running.end();) {
     SweepPointResult& r = rep.points[it->slot];
     const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
-    const detail::ChildPoll p = detail::poll_child(it->pid, elapsed, opt.timeout_s);
+    const ChildPoll p = poll_child(it->pid, elapsed, opt.timeout_s);
     if (!p.ended) {
       ++it;
       continue;
@@ -154,7 +153,7 @@ void run_points(const Study& s, const SweepOptions& opt, SweepReport& rep, std::
       for (const Child& c : running)
         logs.push_back(
             (point_dir(opt.out_dir, rep.points[c.slot].index, ".tmp") / kSweepLog).string());
-      progress.update(static_cast<double>(done), detail::latest_log_lines(logs));
+      progress.update(static_cast<double>(done), latest_log_lines(logs));
     }
     if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -9,6 +9,7 @@
 #include <lb/sim/traffic.hpp>
 #include <lb/sim/world.hpp>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,9 +40,12 @@ struct RoiConfig {
 };
 
 struct ScenarioConfig {
-  std::string name = "scenario";      // run name: out/<name>/ by default
-  std::string file;                   // where it was loaded from ("" when built in code)
-  std::string track = "monza";        // track name (sim/tracks/NAME.yaml) or path
+  std::string name = "scenario";  // run name: out/<name>/ by default
+  std::string file;               // where it was loaded from ("" when built in code)
+  std::string track = "monza";    // track name (sim/tracks/NAME.yaml) or path
+  // The track `track` names, loaded once by load_scenario_file; null for a config built in
+  // code (scenario_track() then loads it by name).
+  std::shared_ptr<const Track> track_loaded;
   double start_s_m = 0.0;             // arc length where the ego's centre starts [m]
   double duration_s = 30.0;           // simulated time [s]
   std::uint64_t seed = 1;             // every random draw derives from it

@@ -11,6 +11,10 @@ namespace lb {
 // test: docs/scenarios.md lists exactly these).
 ScenarioConfig load_scenario_file(const std::string& path, FieldLog* log = nullptr);
 
+// The scenario's track: the one its loader kept, else loaded from `track` (ConfigError when
+// there is none).
+std::shared_ptr<const Track> scenario_track(const ScenarioConfig& cfg);
+
 // The default paper scenario (scenarios/monza_serraglio_parabolica.yaml in the source tree).
 std::string default_scenario_path();
 

@@ -1,17 +1,27 @@
 #pragma once
-// Child `run` processes for `lidarbench ci` and `lidarbench sweep` (private to lb_scenarios):
-// started with fork/exec in their own process group, output into a log file, polled without
-// blocking, killed (with everything they started) on a timeout.
+// Child processes, the one launcher of `lidarbench ci`, `sweep` (their `run` children) and
+// `bench` (its benchmark binaries): fork/exec, output into a log file, optionally in their own
+// process group and pinned to CPUs; polled without blocking (killed with everything they
+// started on a timeout) or waited for.
 #include <sys/types.h>
 
 #include <string>
 #include <vector>
 
-namespace lb::detail {
+namespace lb {
 
-// Starts args[0] with args, stdout and stderr into log_path (truncated). `who` names the caller
-// in the error thrown when fork fails (RuntimeError).
-pid_t spawn_logged(std::vector<std::string> args, const std::string& log_path, const char* who);
+struct SpawnOptions {
+  std::string log_path;       // stdout into this file (truncated); "" = the parent's
+  bool stderr_to_log = true;  // stderr into it too (false: the parent's)
+  // Its own process group, so that a timeout kills it and everything it started; a terminal's
+  // Ctrl-C then reaches only the parent (which kills its children).
+  bool own_group = true;
+  int cpus = 0;  // pinned to the first `cpus` CPUs this process may use (0 = not pinned)
+};
+
+// Starts args[0] with args. `who` names the caller in the RuntimeError thrown when fork fails.
+// A child that cannot open its log exits 126, one that cannot exec 127.
+pid_t spawn_child(std::vector<std::string> args, const SpawnOptions& options, const char* who);
 
 // Exit code of a waitpid status: the code, 128 + the signal, or -1.
 int decode_status(int status);
@@ -25,6 +35,8 @@ struct ChildPoll {
 };
 // One non-blocking look at the child; past timeout_s (> 0) it and its group are killed.
 ChildPoll poll_child(pid_t pid, double elapsed_s, double timeout_s);
+// Waits for the child to end (RuntimeError when it cannot be waited for).
+ChildPoll wait_child(pid_t pid);
 
 // The last n lines of a text file (each with its newline), "" when it cannot be read.
 std::string tail_lines(const std::string& path, std::size_t n);
@@ -35,4 +47,4 @@ std::string last_log_line(const std::string& path, std::size_t max_chars = 160);
 // The running children's latest lines, " | "-separated, for a pool's own progress line.
 std::string latest_log_lines(const std::vector<std::string>& log_paths);
 
-}  // namespace lb::detail
+}  // namespace lb

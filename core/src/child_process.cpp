@@ -1,6 +1,7 @@
-#include "child_process.hpp"
+#include <lb/core/child_process.hpp>
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -11,29 +12,58 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 
-namespace lb::detail {
+namespace lb {
+namespace {
 
-pid_t spawn_logged(std::vector<std::string> args, const std::string& log_path, const char* who) {
+// The first `n` CPUs this process may run on (fewer when fewer are allowed); false: no pinning.
+bool first_cpus(int n, cpu_set_t& chosen) {
+  cpu_set_t allowed;
+  CPU_ZERO(&chosen);
+  if (n <= 0 || sched_getaffinity(0, sizeof allowed, &allowed) != 0) return false;
+  for (int c = 0, taken = 0; c < CPU_SETSIZE && taken < n; ++c)
+    if (CPU_ISSET(c, &allowed)) CPU_SET(c, &chosen), ++taken;
+  return true;
+}
+
+// The poll's fields from a reaped child's status and resource use.
+ChildPoll ended(int status, const struct rusage& ru) {
+  ChildPoll p;
+  p.ended = true;
+  p.exit_code = decode_status(status);
+  const auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  p.cpu_s = seconds(ru.ru_utime) + seconds(ru.ru_stime);
+  p.max_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
+  return p;
+}
+
+}  // namespace
+
+pid_t spawn_child(std::vector<std::string> args, const SpawnOptions& options, const char* who) {
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  cpu_set_t cpus;
+  const bool pin = first_cpus(options.cpus, cpus);
+  std::fflush(stdout);  // no buffered output of the parent's written twice
+  std::fflush(stderr);
   const pid_t pid = fork();
   if (pid < 0)
     throw RuntimeError(std::string(who) + ": cannot fork: " + std::string(std::strerror(errno)));
   if (pid == 0) {
-    // Child: its own process group (a timeout kills it and anything it started), output to
-    // the log. Only async-signal-safe calls from here on.
-    setpgid(0, 0);
-    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
+    // Child: only async-signal-safe calls from here on.
+    if (options.own_group) setpgid(0, 0);
+    if (pin) sched_setaffinity(0, sizeof cpus, &cpus);
+    if (!options.log_path.empty()) {
+      const int fd = open(options.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0) _exit(126);
       dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
+      if (options.stderr_to_log) dup2(fd, STDERR_FILENO);
       close(fd);
     }
     execv(argv[0], argv.data());
     _exit(127);
   }
-  setpgid(pid, pid);  // also here, so a kill never races the child's own call
+  if (options.own_group) setpgid(pid, pid);  // also here, so a kill never races the child's own
   return pid;
 }
 
@@ -44,24 +74,29 @@ int decode_status(int status) {
 }
 
 ChildPoll poll_child(pid_t pid, double elapsed_s, double timeout_s) {
-  ChildPoll p;
   int status = 0;
   struct rusage ru {};
   pid_t got = wait4(pid, &status, WNOHANG, &ru);
+  bool timed_out = false;
   if (got == 0 && timeout_s > 0 && elapsed_s > timeout_s) {
     kill(-pid, SIGKILL);  // the child's own process group
     got = wait4(pid, &status, 0, &ru);
-    p.timed_out = true;
+    timed_out = true;
   }
-  if (got == 0) return p;
-  p.ended = true;
-  p.exit_code = got > 0 ? decode_status(status) : -1;
-  if (got > 0) {
-    const auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
-    p.cpu_s = seconds(ru.ru_utime) + seconds(ru.ru_stime);
-    p.max_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
-  }
+  ChildPoll p;
+  if (got > 0) p = ended(status, ru);
+  if (got < 0) p.ended = true;  // not ours (or gone): exit_code -1
+  p.timed_out = timed_out;
   return p;
+}
+
+ChildPoll wait_child(pid_t pid) {
+  int status = 0;
+  struct rusage ru {};
+  if (wait4(pid, &status, 0, &ru) != pid)
+    throw RuntimeError("cannot wait for process " + std::to_string(pid) + ": " +
+                       std::string(std::strerror(errno)));
+  return ended(status, ru);
 }
 
 std::string tail_lines(const std::string& path, std::size_t n) {
@@ -99,4 +134,4 @@ std::string latest_log_lines(const std::vector<std::string>& log_paths) {
   return out;
 }
 
-}  // namespace lb::detail
+}  // namespace lb

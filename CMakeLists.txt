@@ -48,6 +48,8 @@ lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yam
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
 target_link_libraries(lb_scenarios PRIVATE lb::opencv)  # camera images (dataset_camera.cpp)
+# Synthetic scenes and hand-made meshes for the tests and the benchmarks (testing/).
+lb_add_library(lb_testing testing lb_sensors)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(lidarbench ${app_srcs})

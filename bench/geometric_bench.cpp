@@ -28,7 +28,7 @@
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sim/world.hpp>
 
-#include "../tests/geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 
 namespace {
 

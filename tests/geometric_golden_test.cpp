@@ -9,7 +9,7 @@
 #include <lb/detectors/geometric.hpp>
 
 #include "../detectors/src/opencv_adapter.hpp"
-#include "geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace lb {
 namespace {

@@ -1,11 +1,11 @@
-// The geometric detector on analytic VLP-16 frames (tests/geometric_scene.hpp).
+// The geometric detector on analytic VLP-16 frames (lb/testing/synthetic_scene.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <lb/detectors/geometric.hpp>
 #include <stdexcept>
 
-#include "geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace lb {
 namespace {

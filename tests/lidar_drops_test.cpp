@@ -14,7 +14,7 @@
 #include <map>
 #include <utility>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 #include "study_point.hpp"
 
 namespace {

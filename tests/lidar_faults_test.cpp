@@ -8,7 +8,7 @@
 #include <map>
 #include <utility>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <optional>
 #include <vector>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <lb/sensors/lidar_returns.hpp>
 #include <map>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <map>
 
-#include "lidar_scenes.hpp"
+#include <lb/testing/lidar_scenes.hpp>
 
 namespace {
 

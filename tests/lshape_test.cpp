@@ -8,7 +8,7 @@
 #include <lb/detectors/lshape.hpp>
 #include <random>
 
-#include "geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace lb {
 namespace {

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace fs = std::filesystem;
 

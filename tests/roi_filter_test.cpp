@@ -10,7 +10,7 @@
 #include <lb/detectors/roi_filter.hpp>
 #include <stdexcept>
 
-#include "geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace lb {
 namespace {

@@ -9,7 +9,7 @@
 #include <map>
 #include <random>
 
-#include "geometric_scene.hpp"
+#include <lb/testing/synthetic_scene.hpp>
 
 namespace lb {
 namespace {

@@ -1,34 +1,11 @@
-#pragma once
-// Test helper (geometric detector tests and bench): an analytic VLP-16 ray caster over a ground
-// plane and oriented boxes, so expected answers are exact. VLP-16: 16 beams at -15..+15 deg
-// every 2 deg, azimuth step 0.2 deg, 10 Hz; the sensor at the origin of the sensor frame.
-#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <lb/core/types.hpp>
+#include <lb/testing/synthetic_scene.hpp>
 #include <limits>
-#include <vector>
 
 namespace lb::test {
 
-struct SceneBox {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // [m] box centre, sensor frame
-  double length_m = 5.0, width_m = 2.0, height_m = 2.5;
-  double yaw_rad = 0.0;
-  std::uint32_t actor_id = 1;
-};
-
-struct SyntheticScene {
-  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  // n . p + d = 0
-  double ground_offset_m = 1.8;                              // d: sensor 1.8 m above
-  bool has_ground = true;
-  std::vector<SceneBox> boxes;
-  double max_range_m = 100.0;
-  double azimuth_step_deg = 0.2;
-};
-
-// The 5.0 x 2.0 x 2.5 m van standing on flat ground 1.8 m below the sensor.
-inline SceneBox van(double x_m, double y_m, double yaw_rad, std::uint32_t id = 1) {
+SceneBox van(double x_m, double y_m, double yaw_rad, std::uint32_t id) {
   SceneBox b;
   b.centre = Eigen::Vector3d(x_m, y_m, -1.8 + 1.25);
   b.yaw_rad = yaw_rad;
@@ -36,8 +13,7 @@ inline SceneBox van(double x_m, double y_m, double yaw_rad, std::uint32_t id = 1
   return b;
 }
 
-// Ray (from the origin, unit direction d) against an oriented box: entry distance or +inf.
-inline double ray_box(const Eigen::Vector3d& d, const SceneBox& b) {
+double ray_box(const Eigen::Vector3d& d, const SceneBox& b) {
   const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
   const Eigen::Vector3d o = -b.centre;
   const Eigen::Vector3d ol(c * o.x() + s * o.y(), -s * o.x() + c * o.y(), o.z());
@@ -58,8 +34,8 @@ inline double ray_box(const Eigen::Vector3d& d, const SceneBox& b) {
   return t0 > 0.0 ? t0 : std::numeric_limits<double>::infinity();
 }
 
-inline LidarFrame cast_vlp16(const SyntheticScene& scene, std::uint64_t index = 0,
-                             double t_end_s = 0.1, const Pose& T_world_sensor = Pose::Identity()) {
+LidarFrame cast_vlp16(const SyntheticScene& scene, std::uint64_t index, double t_end_s,
+                      const Pose& T_world_sensor) {
   LidarFrame f;
   f.index = index;
   f.t_start_s = t_end_s - 0.1;
@@ -99,10 +75,7 @@ inline LidarFrame cast_vlp16(const SyntheticScene& scene, std::uint64_t index = 
   return f;
 }
 
-// Every point moved by a seeded uniform offset in [-amplitude_m, amplitude_m] per axis
-// (splitmix64, so the frames are the same on every platform): RANSAC then sees a noisy
-// ground, not an exact plane.
-inline void jitter(LidarFrame& f, std::uint64_t seed, double amplitude_m) {
+void jitter(LidarFrame& f, std::uint64_t seed, double amplitude_m) {
   auto next = [&seed] {
     std::uint64_t z = (seed += 0x9E3779B97F4A7C15ULL);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -116,8 +89,7 @@ inline void jitter(LidarFrame& f, std::uint64_t seed, double amplitude_m) {
   }
 }
 
-// Centroid (xy) of the returns from one actor.
-inline Eigen::Vector2d visible_centroid(const LidarFrame& f, std::uint32_t actor_id) {
+Eigen::Vector2d visible_centroid(const LidarFrame& f, std::uint32_t actor_id) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   int n = 0;
   for (const auto& p : f.points)
@@ -128,8 +100,7 @@ inline Eigen::Vector2d visible_centroid(const LidarFrame& f, std::uint32_t actor
   return n > 0 ? Eigen::Vector2d(sum / n) : Eigen::Vector2d::Zero();
 }
 
-// Centre (xy) of the axis-aligned rectangle around the returns from one actor.
-inline Eigen::Vector2d visible_rectangle_centre(const LidarFrame& f, std::uint32_t actor_id) {
+Eigen::Vector2d visible_rectangle_centre(const LidarFrame& f, std::uint32_t actor_id) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
   for (const auto& p : f.points)
     if (p.actor_id == actor_id) {
@@ -139,8 +110,7 @@ inline Eigen::Vector2d visible_rectangle_centre(const LidarFrame& f, std::uint32
   return 0.5 * (lo + hi);
 }
 
-// Unit normal of a ground plane rolled (about x) and pitched (about y) by small angles.
-inline Eigen::Vector3d tilted_normal(double roll_deg, double pitch_deg) {
+Eigen::Vector3d tilted_normal(double roll_deg, double pitch_deg) {
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()) *
                              Eigen::AngleAxisd(pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()))
                                 .toRotationMatrix();

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <lb/detectors/geometric.hpp>
 
-#include "../detectors/src/opencv_adapter.hpp"
 #include <lb/testing/synthetic_scene.hpp>
+#include "../detectors/src/opencv_adapter.hpp"
 
 namespace lb {
 namespace {

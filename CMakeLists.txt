@@ -44,7 +44,9 @@ target_link_libraries(lb_detectors PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
 target_compile_definitions(lb_detectors PRIVATE LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 lb_add_library(lb_eval eval lb_core lb_formats)
 target_link_libraries(lb_eval PRIVATE Boost::headers)  # Boost.Graph's matching (tracking.cpp)
-lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
+# The run's report: HTML pages, gnuplot figures, the compare page (report/), on eval's results.
+lb_add_library(lb_report report lb_eval lb_formats)
+lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval lb_report yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
 target_link_libraries(lb_scenarios PRIVATE lb::opencv)  # camera images (dataset_camera.cpp)

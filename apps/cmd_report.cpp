@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
-#include <lb/eval/report.hpp>
+#include <lb/report/report.hpp>
 #include <memory>
 
 namespace lb::app {
@@ -29,19 +29,19 @@ void run_report(const ReportArgs& a) {
   // A report needs a finished run's results (a folder of anything else was exit 1).
   if (!std::filesystem::is_regular_file(std::filesystem::path(a.dir) / "results.json"))
     throw ConfigError(a.dir, 0, "DIR", "not a run folder (no results.json)");
-  eval::ReportOptions opt;
+  report::ReportOptions opt;
   opt.title = a.title.empty() ? "lidarbench run " + std::filesystem::path(a.dir).filename().string()
                               : a.title;
-  const eval::ReportResult r = eval::render_report(a.dir, opt);
+  const report::ReportResult r = report::render_report(a.dir, opt);
   if (!r.plots_ok) spdlog::warn("figures incomplete: {}", r.plot_error);
   std::printf("wrote %s (%zu figures)\n", r.html.string().c_str(), r.n_plots);
 }
 
 void run_compare(const CompareArgs& a) {
   std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
-  const eval::CompareTable t = eval::compare_runs(dirs);
-  std::fputs(eval::compare_text(t).c_str(), stdout);
-  write_file_atomic(a.out, eval::compare_html(t));
+  const report::CompareTable t = report::compare_runs(dirs);
+  std::fputs(report::compare_text(t).c_str(), stdout);
+  write_file_atomic(a.out, report::compare_html(t));
   std::printf("wrote %s\n", a.out.c_str());
 }
 

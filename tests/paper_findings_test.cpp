@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <lb/eval/paper_findings.hpp>
-#include <lb/eval/report.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/report/report.hpp>
 
 namespace {
 
@@ -176,16 +176,16 @@ TEST(PaperFindings, JsonLayoutAndReportTable) {
   EXPECT_FALSE(lb::eval::to_json(RunMetrics{}).contains("paper_findings"));
   const nlohmann::json none = lb::eval::to_json(lb::eval::paper_findings(RunMetrics{}));
   EXPECT_TRUE(none[0]["bench"]["x_m"].is_null());
-  const std::string html = lb::eval::findings_table(j);
+  const std::string html = lb::report::findings_table(j);
   EXPECT_NE(html.find("<h2>The paper's findings</h2>"), std::string::npos);
   EXPECT_NE(html.find("mean_m -2.09; std_m 1.25"), std::string::npos);
   EXPECT_NE(html.find("<td>yes</td>"), std::string::npos);
   EXPECT_NE(html.find("<td>no</td>"), std::string::npos);
-  EXPECT_EQ(lb::eval::findings_table(lb::eval::to_json(RunMetrics{})), "");
+  EXPECT_EQ(lb::report::findings_table(lb::eval::to_json(RunMetrics{})), "");
   // The page carries the table after the headline metrics, and none without findings.
-  const std::string page = lb::eval::report_html(j, {}, {}, "t", "");
+  const std::string page = lb::report::report_html(j, {}, {}, "t", "");
   EXPECT_LT(page.find("<h2>Headline metrics</h2>"), page.find("<h2>The paper's findings</h2>"));
-  EXPECT_EQ(lb::eval::report_html(lb::eval::to_json(RunMetrics{}), {}, {}, "t", "")
+  EXPECT_EQ(lb::report::report_html(lb::eval::to_json(RunMetrics{}), {}, {}, "t", "")
                 .find("The paper's findings"),
             std::string::npos);
 }

@@ -7,7 +7,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/point_stats.hpp>
-#include <lb/eval/report.hpp>
+#include <lb/report/report.hpp>
 #include <lb/scenarios/replay.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <limits>
@@ -132,15 +132,15 @@ TEST(PointStats, CompareShowsBothRunsStats) {
   lb::write_file_atomic(real / "run.json", R"({"command": "detect", "status": "complete"})");
   lb::write_file_atomic(sim / "results.json",
                         R"({"detectors": {"geometric": {"exact": {"availability": 0.75}}}})");
-  const lb::eval::CompareTable t = lb::eval::compare_runs({sim, real});
+  const lb::report::CompareTable t = lb::report::compare_runs({sim, real});
   ASSERT_EQ(t.rows.size(), 1u);
   ASSERT_EQ(t.point_stats.size(), 2u);
   EXPECT_EQ(t.point_stats[0].kind, "sim");
   EXPECT_EQ(t.point_stats[1].kind, "replay");
   EXPECT_EQ(t.point_stats[1].stats.points(), 80u);
-  const std::string text = lb::eval::compare_text(t);
+  const std::string text = lb::report::compare_text(t);
   EXPECT_NE(text.find("point statistics"), std::string::npos) << text;
-  const std::string html = lb::eval::compare_html(t);
+  const std::string html = lb::report::compare_html(t);
   EXPECT_NE(html.find("Point statistics (sim vs real)"), std::string::npos);
   EXPECT_NE(html.find("<td class=\"l\">sim_run</td><td class=\"l\">sim</td><td>1</td><td>5.0</td>"),
             std::string::npos)
@@ -153,10 +153,10 @@ TEST(PointStats, CompareShowsBothRunsStats) {
   const bool figures = html.find("data:image/png;base64,") != std::string::npos;
   const bool why = html.find("Figures missing") != std::string::npos;
   EXPECT_TRUE(figures || why);
-  const std::string no_gp = lb::eval::compare_html(t, "/nonexistent/gnuplot");
+  const std::string no_gp = lb::report::compare_html(t, "/nonexistent/gnuplot");
   EXPECT_NE(no_gp.find("Figures missing: cannot run /nonexistent/gnuplot"), std::string::npos);
   // A folder with neither file is still an error.
-  EXPECT_THROW(lb::eval::compare_runs({dir / "nothing"}), lb::ConfigError);
+  EXPECT_THROW(lb::report::compare_runs({dir / "nothing"}), lb::ConfigError);
 }
 
 // `lidarbench detect` writes the statistics of every frame it read, labelled or not.

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/eval/report.hpp>
-#include <lb/eval/report_format.hpp>
-#include <lb/eval/report_plots.hpp>
+#include <lb/report/report.hpp>
+#include <lb/report/report_format.hpp>
+#include <lb/report/report_plots.hpp>
 #include <sstream>
 
 #include "test_util.hpp"
@@ -85,7 +85,7 @@ std::vector<std::string> images(const std::string& html) {
   for (std::size_t at = html.find(tag); at != std::string::npos; at = html.find(tag, at)) {
     at += tag.size();
     const std::size_t end = html.find('"', at);
-    const auto bytes = lb::eval::base64_decode(html.substr(at, end - at));
+    const auto bytes = lb::report::base64_decode(html.substr(at, end - at));
     out.push_back(bytes ? *bytes : std::string());
   }
   return out;
@@ -95,10 +95,10 @@ std::vector<std::string> images(const std::string& html) {
 
 TEST(ReportFormat, Base64RoundTrip) {
   for (const std::string s : {"", "f", "fo", "foo", "foob", "fooba", "foobar"})
-    EXPECT_EQ(*lb::eval::base64_decode(lb::eval::base64_encode(s)), s);
-  EXPECT_EQ(lb::eval::base64_encode("foobar"), "Zm9vYmFy");
-  EXPECT_EQ(lb::eval::base64_encode("fo"), "Zm8=");
-  EXPECT_FALSE(lb::eval::base64_decode("Zm9").has_value());
+    EXPECT_EQ(*lb::report::base64_decode(lb::report::base64_encode(s)), s);
+  EXPECT_EQ(lb::report::base64_encode("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(lb::report::base64_encode("fo"), "Zm8=");
+  EXPECT_FALSE(lb::report::base64_decode("Zm9").has_value());
 }
 
 TEST(Report, RendersEveryFigureAndRebuildsFromTheFolder) {
@@ -107,7 +107,7 @@ TEST(Report, RendersEveryFigureAndRebuildsFromTheFolder) {
   lb::eval::Evaluator ev;
   lb::eval::ReportData data;
   fill(ev, data);
-  const auto r = lb::eval::write_run_report(dir, ev.metrics(), ev.rows(), data);
+  const auto r = lb::report::write_run_report(dir, ev.metrics(), ev.rows(), data);
   EXPECT_TRUE(r.plots_ok) << r.plot_error;
   EXPECT_EQ(r.n_plots, 6u);  // x, y over time, error vs range, availability, 2 BEV
   const std::string html = slurp(dir / "report.html");
@@ -134,7 +134,7 @@ TEST(Report, RendersEveryFigureAndRebuildsFromTheFolder) {
   // `lidarbench report DIR`: the same page again from the files alone.
   fs::remove(dir / "report.html");
   fs::remove_all(dir / "plots");
-  const auto again = lb::eval::render_report(dir);
+  const auto again = lb::report::render_report(dir);
   EXPECT_EQ(again.n_plots, 6u);
   EXPECT_EQ(images(slurp(dir / "report.html")).size(), 6u);
   fs::remove_all(dir);
@@ -153,8 +153,8 @@ TEST(Report, BevViewIsTheInterestingPartAtEqualScale) {
   van.width_m = 2.0;
   snap.gt.push_back(van);
   data.bev.push_back(snap);
-  const lb::eval::PlotScript s =
-      lb::eval::plot_script("/tmp/p", {}, nlohmann::json::object(), data);
+  const lb::report::PlotScript s =
+      lb::report::plot_script("/tmp/p", {}, nlohmann::json::object(), data);
   ASSERT_EQ(s.plots.size(), 1u);
   // x: [0, 12.5] + 15 m = 42.5 m, widened to 60; y: [0, 4] + 15 m = 34 m.
   EXPECT_NE(s.text.find("size 900,640\n"), std::string::npos) << s.text.substr(0, 400);
@@ -196,7 +196,7 @@ TEST(Report, ReportDataRoundTrip) {
 TEST(Report, EmptyRunGivesNullsAndAPage) {
   const fs::path dir = fresh_dir("empty");
   lb::eval::Evaluator ev;
-  const auto r = lb::eval::write_run_report(dir, ev.metrics(), ev.rows(), {});
+  const auto r = lb::report::write_run_report(dir, ev.metrics(), ev.rows(), {});
   const auto j = nlohmann::json::parse(slurp(dir / "results.json"));
   EXPECT_TRUE(j["detectors"].empty());
   EXPECT_TRUE(j["rtk_error"]["x"]["mean_offset_m"].is_null());
@@ -212,9 +212,9 @@ TEST(Report, MissingGnuplotStillWritesTheTables) {
   lb::eval::Evaluator ev;
   lb::eval::ReportData data;
   fill(ev, data);
-  lb::eval::ReportOptions opt;
+  lb::report::ReportOptions opt;
   opt.gnuplot = "/nonexistent/gnuplot";
-  const auto r = lb::eval::write_run_report(dir, ev.metrics(), ev.rows(), data, opt);
+  const auto r = lb::report::write_run_report(dir, ev.metrics(), ev.rows(), data, opt);
   EXPECT_FALSE(r.plots_ok);
   EXPECT_EQ(r.n_plots, 0u);
   EXPECT_NE(slurp(dir / "report.html").find("Figures incomplete"), std::string::npos);
@@ -225,14 +225,14 @@ TEST(Report, MalformedInputsAreConfigErrors) {
   const fs::path dir = fresh_dir("bad");
   std::ofstream(dir / "results.json") << "{\"detectors\": {\n  \"a\": [1,,]}}";
   try {
-    lb::eval::render_report(dir);
+    lb::report::render_report(dir);
     FAIL() << "no error";
   } catch (const lb::ConfigError& e) {
     EXPECT_EQ(e.line(), 2);
   }
   std::ofstream(dir / "per_frame.csv") << "t_s,frame\n1,2\n";
   EXPECT_THROW(lb::eval::read_per_frame_csv(dir / "per_frame.csv"), lb::ConfigError);
-  EXPECT_THROW(lb::eval::compare_runs({dir / "nothing_here"}), lb::ConfigError);
+  EXPECT_THROW(lb::report::compare_runs({dir / "nothing_here"}), lb::ConfigError);
   fs::remove_all(dir);
 }
 
@@ -244,16 +244,16 @@ TEST(Compare, SideBySideTable) {
   lb::eval::write_eval_outputs(a, ev.metrics(), ev.rows(), data);
   lb::eval::Evaluator empty;
   lb::eval::write_eval_outputs(b, empty.metrics(), empty.rows(), {});
-  const auto t = lb::eval::compare_runs({a, b});
+  const auto t = lb::report::compare_runs({a, b});
   ASSERT_EQ(t.rows.size(), 2u);  // the empty run has no detectors
   EXPECT_EQ(t.rows[0].run, "lb_report_test_cmp_a");
   EXPECT_EQ(t.rows[0].detector, "fcnn");
   EXPECT_DOUBLE_EQ(*t.rows[1].values[0], 1.0);    // geometric availability
   EXPECT_NEAR(*t.rows[1].values[2], -2.0, 1e-9);  // geometric x_loc mean
-  const std::string text = lb::eval::compare_text(t);
+  const std::string text = lb::report::compare_text(t);
   EXPECT_NE(text.find("geometric"), std::string::npos);
   EXPECT_NE(text.find("-2.00"), std::string::npos);
-  EXPECT_NE(lb::eval::compare_html(t).find("<td class=\"l\">fcnn</td>"), std::string::npos);
+  EXPECT_NE(lb::report::compare_html(t).find("<td class=\"l\">fcnn</td>"), std::string::npos);
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -60,7 +60,10 @@ pid_t spawn_child(std::vector<std::string> args, const SpawnOptions& options, co
       if (options.stderr_to_log) dup2(fd, STDERR_FILENO);
       close(fd);
     }
-    execv(argv[0], argv.data());
+    if (options.search_path)
+      execvp(argv[0], argv.data());
+    else
+      execv(argv[0], argv.data());
     _exit(127);
   }
   if (options.own_group) setpgid(pid, pid);  // also here, so a kill never races the child's own

@@ -8,7 +8,7 @@
 #include <lb/detectors/fcnn_detector.hpp>
 #include <lb/detectors/plugin.hpp>
 #include <lb/eval/paper_findings.hpp>
-#include <lb/eval/report.hpp>
+#include <lb/report/report.hpp>
 #include <lb/sim/world.hpp>
 #include <nlohmann/json.hpp>
 
@@ -268,7 +268,7 @@ void DetectionStage::finish(const std::string& config_text) {
   if (gt_csv_) gt_csv_->commit();
   if (static_gt_) static_gt_->commit();
   for (Entry& e : detectors_) e.jsonl->commit();
-  eval::ReportOptions opt;
+  report::ReportOptions opt;
   opt.title = "lidarbench: " + cfg_.name;
   per_frame_->commit();
   timings_->commit();
@@ -278,7 +278,7 @@ void DetectionStage::finish(const std::string& config_text) {
   eval::write_eval_outputs(dir_, metrics, {config_text, snapshots_});
   add_failed_indices();
   if (!cfg_.outputs.report) return;  // results.json and per_frame.csv only
-  const eval::ReportResult r = eval::render_report(dir_, opt);
+  const report::ReportResult r = report::render_report(dir_, opt);
   if (!r.plots_ok) spdlog::warn("report without plots: {}", r.plot_error);
 }
 

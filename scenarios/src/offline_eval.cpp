@@ -8,7 +8,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
-#include <lb/eval/report.hpp>
+#include <lb/report/report.hpp>
 #include <lb/scenarios/offline_eval.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>

@@ -5,8 +5,8 @@
 
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
-#include <lb/eval/report.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/report/report.hpp>
 
 namespace lb::detail {
 namespace fs = std::filesystem;
@@ -41,9 +41,9 @@ void patch_results_and_report(const fs::path& dir, const nlohmann::json& patch,
   nlohmann::json results = eval::read_json_file(dir / eval::kResultsJson);
   results.merge_patch(patch);
   write_file_atomic(dir / eval::kResultsJson, results.dump(2) + "\n");
-  eval::ReportOptions ro;
+  report::ReportOptions ro;
   ro.title = title;
-  const eval::ReportResult rr = eval::render_report(dir, ro);
+  const report::ReportResult rr = report::render_report(dir, ro);
   if (!rr.plots_ok) spdlog::warn("report without figures: {}", rr.plot_error);
 }
 

@@ -7,7 +7,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/point_stats.hpp>
-#include <lb/eval/report.hpp>
+#include <lb/report/report.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/replay.hpp>
 #include <memory>

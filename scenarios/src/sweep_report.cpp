@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
-#include <lb/eval/gnuplot.hpp>
 #include <lb/formats/escape.hpp>
+#include <lb/report/gnuplot.hpp>
 #include <map>
 #include <set>
 #include <sstream>
@@ -22,18 +22,6 @@ struct Figure {
   std::string title;
   fs::path png;
 };
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 bool numeric(const std::vector<std::string>& values) {
   for (const std::string& v : values) {
@@ -65,7 +53,7 @@ std::string series(const SweepManifest& man, const std::vector<SweepRow>& rows, 
     std::string label = v;
     label.erase(std::remove(label.begin(), label.end(), '"'), label.end());
     out += (is_numeric ? v : std::to_string(k)) + " \"" + label + "\" " +
-           num(sum / static_cast<double>(n)) + "\n";
+           report::gnuplot_number(sum / static_cast<double>(n)) + "\n";
   }
   return out;
 }
@@ -78,24 +66,28 @@ std::string figure_script(const SweepManifest& man, const std::vector<SweepRow>&
         "noenhanced size 640,400 font 'Sans,10'\n} else {\n  set terminal png noenhanced size "
         "640,400\n}\n";
   gp << "set output "
-     << quote((png.parent_path() / ("." + png.filename().string() + ".tmp")).string())
-     << "\nset title " << quote(man.metrics[m] + " vs " + man.axes[a].path)
-     << "\nset grid\nset key outside right top\nset xlabel " << quote(man.axes[a].path)
-     << "\nset ylabel " << quote(man.metrics[m]) << "\nset offsets 0.2, 0.2, 0, 0\n";
+     << report::gnuplot_quote(
+            (png.parent_path() / ("." + png.filename().string() + ".tmp")).string())
+     << "\nset title " << report::gnuplot_quote(man.metrics[m] + " vs " + man.axes[a].path)
+     << "\nset grid\nset key outside right top\nset xlabel "
+     << report::gnuplot_quote(man.axes[a].path) << "\nset ylabel "
+     << report::gnuplot_quote(man.metrics[m]) << "\nset offsets 0.2, 0.2, 0, 0\n";
   const std::vector<std::string> dets = detectors(rows);
   std::string plot;
   for (std::size_t d = 0; d < dets.size(); ++d) {
     const std::string name = "$s" + std::to_string(d);
     gp << name << " << EOD\n" << series(man, rows, a, m, dets[d], is_numeric) << "EOD\n";
     plot += std::string(plot.empty() ? "plot " : ", ") + name + " using 1:3" +
-            (is_numeric ? "" : ":xtic(2)") + " with linespoints title " + quote(dets[d]);
+            (is_numeric ? "" : ":xtic(2)") + " with linespoints title " +
+            report::gnuplot_quote(dets[d]);
   }
   return gp.str() + plot + "\n";
 }
 
 // Runs gnuplot on the script; renames each finished PNG into place. "" or why it failed.
 std::string run_gnuplot(const fs::path& script, const std::vector<Figure>& figs) {
-  const std::string error = eval::run_gnuplot_script(script, script.parent_path() / "gnuplot.log");
+  const std::string error =
+      report::run_gnuplot_script(script, script.parent_path() / "gnuplot.log");
   for (const Figure& f : figs) {
     const fs::path tmp = f.png.parent_path() / ("." + f.png.filename().string() + ".tmp");
     std::error_code ec;
@@ -115,7 +107,7 @@ std::string table_html(const SweepManifest& m, const std::vector<SweepRow>& rows
     h << "<tr><td>" << r.index << "</td>";
     for (const std::string& v : r.values) h << "<td>" << html_escape(v) << "</td>";
     h << "<td>" << html_escape(r.detector) << "</td>";
-    for (const auto& v : r.metrics) h << "<td>" << (v ? num(*v) : "") << "</td>";
+    for (const auto& v : r.metrics) h << "<td>" << (v ? report::gnuplot_number(*v) : "") << "</td>";
     h << "</tr>\n";
   }
   return h.str() + "</table>\n";

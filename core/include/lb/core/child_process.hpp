@@ -17,6 +17,7 @@ struct SpawnOptions {
   // Ctrl-C then reaches only the parent (which kills its children).
   bool own_group = true;
   int cpus = 0;  // pinned to the first `cpus` CPUs this process may use (0 = not pinned)
+  bool search_path = false;  // args[0] looked up on PATH (a bare name: gnuplot), not a path
 };
 
 // Starts args[0] with args. `who` names the caller in the RuntimeError thrown when fork fails.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace lb::eval {
+namespace lb::report {
 
 struct Plot {
   std::string id;     // e.g. "x_loc_time", "bev_0"
@@ -28,13 +28,14 @@ struct PlotScript {
   std::string text;
   std::vector<Plot> plots;
 };
-PlotScript plot_script(const std::filesystem::path& plots_dir, const std::vector<FrameRow>& rows,
-                       const nlohmann::json& results, const ReportData& data);
+PlotScript plot_script(const std::filesystem::path& plots_dir,
+                       const std::vector<eval::FrameRow>& rows, const nlohmann::json& results,
+                       const eval::ReportData& data);
 
 // Writes the script to plots_dir/plots.gp, runs `gnuplot` on it (log in plots_dir/gnuplot.log)
 // and renames each finished PNG into place.
-PlotSet make_plots(const std::filesystem::path& plots_dir, const std::vector<FrameRow>& rows,
-                   const nlohmann::json& results, const ReportData& data,
+PlotSet make_plots(const std::filesystem::path& plots_dir, const std::vector<eval::FrameRow>& rows,
+                   const nlohmann::json& results, const eval::ReportData& data,
                    const std::string& gnuplot = "gnuplot");
 
-}  // namespace lb::eval
+}  // namespace lb::report

@@ -4,11 +4,14 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/read_file.hpp>
-#include <lb/eval/report.hpp>
-#include <lb/eval/report_format.hpp>
+#include <lb/report/report.hpp>
+#include <lb/report/report_format.hpp>
 #include <sstream>
 
-namespace lb::eval {
+namespace lb::report {
+
+// A report renders eval's results, metrics and ground truth.
+using namespace lb::eval;
 
 using nlohmann::json;
 
@@ -293,4 +296,4 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const RunMet
   return render_report(run_dir, opt);
 }
 
-}  // namespace lb::eval
+}  // namespace lb::report

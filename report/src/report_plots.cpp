@@ -6,29 +6,19 @@
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
 #include <lb/eval/association.hpp>
-#include <lb/eval/gnuplot.hpp>
-#include <lb/eval/report_format.hpp>
-#include <lb/eval/report_plots.hpp>
+#include <lb/report/gnuplot.hpp>
+#include <lb/report/report_format.hpp>
+#include <lb/report/report_plots.hpp>
 #include <set>
 
-namespace lb::eval {
+namespace lb::report {
+
+// A report renders eval's results, metrics and ground truth.
+using namespace lb::eval;
 
 namespace {
 
 using nlohmann::json;
-
-// gnuplot single-quoted string: a quote is written twice.
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 std::string header(const std::filesystem::path& png, const std::string& title, int w, int h) {
   const std::string size = std::to_string(w) + "," + std::to_string(h);
@@ -38,8 +28,8 @@ std::string header(const std::filesystem::path& png, const std::string& title, i
          " font 'Sans,10'\n} else {\n  set terminal png "
          "noenhanced size " +
          size + "\n}\nset output " +
-         quote((png.parent_path() / ("." + png.filename().string() + ".tmp")).string()) +
-         "\nset title " + quote(title) + "\nset grid\nset key outside right top\n";
+         gnuplot_quote((png.parent_path() / ("." + png.filename().string() + ".tmp")).string()) +
+         "\nset title " + gnuplot_quote(title) + "\nset grid\nset key outside right top\n";
 }
 
 std::vector<std::string> detector_names(const std::vector<FrameRow>& rows) {
@@ -56,7 +46,7 @@ std::string block(const std::string& name, const std::vector<FrameRow>& rows, F 
   for (const FrameRow& r : rows) {
     const auto [a, b] = values(r);
     if (!a || !b) continue;
-    out += num(*a) + " " + num(*b) + "\n";
+    out += gnuplot_number(*a) + " " + gnuplot_number(*b) + "\n";
     ++n;
   }
   return n ? out + "EOD\n" : std::string();
@@ -97,11 +87,12 @@ std::string time_plot(const Plot& p, const std::vector<FrameRow>& rows, bool x) 
               [&](const FrameRow& r) {
                 return std::pair<Opt, Opt>{r.t_s, x ? r.x_est_m : r.y_est_m};
               }),
-        "with points pt 7 ps 0.5 lc " + std::to_string(i + 1) + " title " + quote(dets[i]));
+        "with points pt 7 ps 0.5 lc " + std::to_string(i + 1) + " title " + gnuplot_quote(dets[i]));
   }
   if (plot.empty()) return {};
   return header(p.png, p.title, 900, 420) + data + "set xlabel 't [s]'\nset ylabel " +
-         quote(x ? "x_loc [m] (forward)" : "y_loc [m] (left)") + "\n" + plot + "\nunset output\n";
+         gnuplot_quote(x ? "x_loc [m] (forward)" : "y_loc [m] (left)") + "\n" + plot +
+         "\nunset output\n";
 }
 
 std::string error_vs_range(const Plot& p, const std::vector<FrameRow>& rows) {
@@ -122,7 +113,7 @@ std::string error_vs_range(const Plot& p, const std::vector<FrameRow>& rows) {
       if (b.empty()) continue;
       data += b;
       plot += (plot.empty() ? "plot $" : ", $") + name + " using 1:2 with points pt 7 ps 0.5 lc " +
-              std::to_string(i + 1) + " title " + quote(dets[i]);
+              std::to_string(i + 1) + " title " + gnuplot_quote(dets[i]);
     }
     if (plot.empty())
       plot = "plot 0 with lines lc rgb 'gray' title 'no detections'";
@@ -150,7 +141,7 @@ std::string availability_plot(const Plot& p, const json& results) {
     data += "\"" + ph + "\"";
     for (const auto& [name, d] : dets.items()) {
       const json v = at_path(d, {"exact", "availability_by_phase", ph.c_str()});
-      data += " " + (v.is_number() ? num(v.get<double>()) : std::string("NaN"));
+      data += " " + (v.is_number() ? gnuplot_number(v.get<double>()) : std::string("NaN"));
     }
     data += "\n";
   }
@@ -159,7 +150,7 @@ std::string availability_plot(const Plot& p, const json& results) {
   int col = 2;
   for (const auto& [name, d] : dets.items()) {
     plot += (plot.empty() ? "plot $avail using " : ", '' using ") + std::to_string(col) +
-            (col == 2 ? ":xtic(1)" : "") + " title " + quote(name);
+            (col == 2 ? ":xtic(1)" : "") + " title " + gnuplot_quote(name);
     ++col;
   }
   return header(p.png, p.title, 800, 420) + data +
@@ -174,7 +165,8 @@ std::string boxes_block(const std::string& name, const std::vector<Box3>& boxes)
   std::string out = "$" + name + " << EOD\n";
   for (const Box3& b : boxes) {
     const auto c = bev_corners(b);
-    for (int k = 0; k <= 4; ++k) out += num(c[k % 4].x()) + " " + num(c[k % 4].y()) + "\n";
+    for (int k = 0; k <= 4; ++k)
+      out += gnuplot_number(c[k % 4].x()) + " " + gnuplot_number(c[k % 4].y()) + "\n";
     out += "\n";
   }
   return out + "EOD\n";
@@ -217,7 +209,8 @@ std::string bev_plot(const Plot& p, const BevSnapshot& s) {
   std::string data, plot;
   if (!s.points.empty()) {
     data += "$pts << EOD\n";
-    for (const Eigen::Vector3f& q : s.points) data += num(q.x()) + " " + num(q.y()) + "\n";
+    for (const Eigen::Vector3f& q : s.points)
+      data += gnuplot_number(q.x()) + " " + gnuplot_number(q.y()) + "\n";
     data += "EOD\n";
     plot = "plot $pts using 1:2 with points pt 7 ps 0.3 lc rgb 'gray50' title 'points'";
   }
@@ -233,7 +226,7 @@ std::string bev_plot(const Plot& p, const BevSnapshot& s) {
     std::vector<Box3> b;
     for (const Obstacle& o : obs) b.push_back(obstacle_box(o));
     add("det" + std::to_string(i), b,
-        "with lines lw 1.5 lc " + std::to_string(i + 1) + " title " + quote(name));
+        "with lines lw 1.5 lc " + std::to_string(i + 1) + " title " + gnuplot_quote(name));
     ++i;
   }
   // The ego sensor at the origin keeps the view anchored on the ego.
@@ -244,8 +237,8 @@ std::string bev_plot(const Plot& p, const BevSnapshot& s) {
   return header(p.png, p.title, w.width_px, w.height_px) + data +
          "set size ratio -1\nset xlabel 'x [m] (forward)'\nset ylabel 'y [m] (left)'\n"
          "set key below horizontal\nset xrange [" +
-         num(w.x0) + ":" + num(w.x1) + "]\nset yrange [" + num(w.y0) + ":" + num(w.y1) + "]\n" +
-         plot + "\nunset output\n";
+         gnuplot_number(w.x0) + ":" + gnuplot_number(w.x1) + "]\nset yrange [" +
+         gnuplot_number(w.y0) + ":" + gnuplot_number(w.y1) + "]\n" + plot + "\nunset output\n";
 }
 
 }  // namespace
@@ -269,7 +262,8 @@ PlotScript plot_script(const std::filesystem::path& plots_dir, const std::vector
   add("availability_by_phase", "Availability by phase (exact GT)",
       [&](const Plot& p) { return availability_plot(p, results); });
   for (std::size_t i = 0; i < data.bev.size(); ++i)
-    add("bev_" + std::to_string(i), "Bird's-eye view at t = " + num(data.bev[i].t_s) + " s",
+    add("bev_" + std::to_string(i),
+        "Bird's-eye view at t = " + gnuplot_number(data.bev[i].t_s) + " s",
         [&](const Plot& p) { return bev_plot(p, data.bev[i]); });
   return out;
 }
@@ -294,4 +288,4 @@ PlotSet make_plots(const std::filesystem::path& plots_dir, const std::vector<Fra
   return set;
 }
 
-}  // namespace lb::eval
+}  // namespace lb::report

@@ -1,8 +1,8 @@
 #include <cmath>
 #include <cstdio>
-#include <lb/eval/report_format.hpp>
+#include <lb/report/report_format.hpp>
 
-namespace lb::eval {
+namespace lb::report {
 
 namespace {
 const char kB64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -74,4 +74,4 @@ std::string static_detections_text(const nlohmann::json& statics) {
   return out.empty() ? "–" : out;
 }
 
-}  // namespace lb::eval
+}  // namespace lb::report

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <lb/eval/metrics.hpp>
 #include <lb/eval/point_stats.hpp>
-#include <lb/eval/report_plots.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/report/report_plots.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace lb::eval {
+namespace lb::report {
 
 struct ReportOptions {
   std::string title = "lidarbench run";
@@ -26,7 +26,7 @@ struct ReportResult {
 };
 
 // The page itself, from already-loaded inputs; plot PNGs are read from plots and embedded.
-std::string report_html(const nlohmann::json& results, const ReportData& data,
+std::string report_html(const nlohmann::json& results, const eval::ReportData& data,
                         const std::vector<Plot>& plots, const std::string& title,
                         const std::string& plot_error);
 
@@ -38,8 +38,8 @@ std::string findings_table(const nlohmann::json& results);
 ReportResult render_report(const std::filesystem::path& run_dir, const ReportOptions& opt = {});
 
 // For the runner: write_eval_outputs() and then render_report().
-ReportResult write_run_report(const std::filesystem::path& run_dir, const RunMetrics& m,
-                              const std::vector<FrameRow>& rows, const ReportData& data,
+ReportResult write_run_report(const std::filesystem::path& run_dir, const eval::RunMetrics& m,
+                              const std::vector<eval::FrameRow>& rows, const eval::ReportData& data,
                               const ReportOptions& opt = {});
 
 // Headline metrics of several runs, one row per (run, detector).
@@ -51,7 +51,7 @@ struct CompareRow {
 struct RunPointStats {
   std::string run;
   std::string kind;  // "sim" (lidarbench run), "replay" (lidarbench detect) or "run"
-  PointStats stats;
+  eval::PointStats stats;
 };
 struct CompareTable {
   std::vector<std::string> columns;
@@ -69,4 +69,4 @@ std::string compare_text(const CompareTable& t);
 // in a temporary folder and embedded; without gnuplot the page says why figures are missing.
 std::string compare_html(const CompareTable& t, const std::string& gnuplot = "gnuplot");
 
-}  // namespace lb::eval
+}  // namespace lb::report

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-namespace lb::eval {
+namespace lb::report {
 
 // A number with `decimals` places, or "–" for null / a missing key / not a number.
 std::string cell(const nlohmann::json& v, int decimals = 2);
@@ -23,4 +23,4 @@ std::string base64_encode(const std::string& bytes);
 // Inverse of base64_encode; nullopt on a character outside the alphabet or a bad length.
 std::optional<std::string> base64_decode(const std::string& text);
 
-}  // namespace lb::eval
+}  // namespace lb::report

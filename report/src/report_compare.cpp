@@ -8,12 +8,15 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/read_file.hpp>
-#include <lb/eval/gnuplot.hpp>
-#include <lb/eval/report.hpp>
-#include <lb/eval/report_format.hpp>
+#include <lb/report/gnuplot.hpp>
+#include <lb/report/report.hpp>
+#include <lb/report/report_format.hpp>
 #include <sstream>
 
-namespace lb::eval {
+namespace lb::report {
+
+// A report renders eval's results, metrics and ground truth.
+using namespace lb::eval;
 
 using nlohmann::json;
 
@@ -300,4 +303,4 @@ std::string compare_html(const CompareTable& t, const std::string& gnuplot) {
   return s + "</body></html>\n";
 }
 
-}  // namespace lb::eval
+}  // namespace lb::report

@@ -1,8 +1,11 @@
 // report.html: the table of the paper's findings (results.json `paper_findings`).
-#include <lb/eval/report.hpp>
-#include <lb/eval/report_format.hpp>
+#include <lb/report/report.hpp>
+#include <lb/report/report_format.hpp>
 
-namespace lb::eval {
+namespace lb::report {
+
+// A report renders eval's results, metrics and ground truth.
+using namespace lb::eval;
 
 namespace {
 
@@ -47,4 +50,4 @@ std::string findings_table(const nlohmann::json& results) {
   return s + "</table>\n";
 }
 
-}  // namespace lb::eval
+}  // namespace lb::report

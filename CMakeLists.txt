@@ -16,9 +16,10 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 include(cmake/Dependencies.cmake)
 include(cmake/ProjectOptions.cmake)
 
-# One static library per folder, linked one way:
+# One static library per folder, linked one way (docs/architecture.md):
 #   core <- formats ; core <- sim ; sim, formats <- sensors ; core <- detectors ;
-#   formats <- eval ; all <- scenarios <- apps
+#   formats <- eval <- report ; all of those <- scenarios <- sweeps, replay, ci ;
+#   detectors <- bench ; everything <- apps ; sensors <- testing (tests and benchmarks only)
 lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
 # Text formats shared by every reader and writer: CSV lines, XML/HTML escaping, KITTI's types.
 lb_add_library(lb_formats formats lb_core)
@@ -50,12 +51,20 @@ lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval lb_
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
 target_link_libraries(lb_scenarios PRIVATE lb::opencv)  # camera images (dataset_camera.cpp)
+# The workflows on top of the runner, each its own library: sweeps (study files, points as child
+# processes, the table and figures), replay of recordings (`detect`), and the scenario CI suite.
+lb_add_library(lb_sweeps sweeps lb_scenarios lb_report)
+lb_add_library(lb_replay replay lb_scenarios)
+lb_add_library(lb_ci ci lb_scenarios)
+# The bench report (`lidarbench bench`): figures from the benchmarks' JSON against their targets
+# (bench/src; the benchmark executables are bench/*_bench.cpp).
+lb_add_library(lb_bench bench lb_detectors)
 # Synthetic scenes and hand-made meshes for the tests and the benchmarks (testing/).
 lb_add_library(lb_testing testing lb_sensors)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(lidarbench ${app_srcs})
-target_link_libraries(lidarbench PRIVATE lb_scenarios CLI11::CLI11 lb_warnings)
+target_link_libraries(lidarbench PRIVATE lb_sweeps lb_replay lb_ci lb_bench lb_scenarios CLI11::CLI11 lb_warnings)
 
 # The plugin SDK: the headers a detector plugin uses, as one INTERFACE target (the in-tree
 # example plugins use it too), installed with a package config so that a plugin builds out of

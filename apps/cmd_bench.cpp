@@ -12,12 +12,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <lb/bench/bench_report.hpp>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/child_process.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/read_file.hpp>
 #include <lb/detectors/fcnn_config.hpp>
-#include <lb/scenarios/bench_report.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <memory>
 #include <sstream>

@@ -3,8 +3,8 @@
 #include "cmd_ci.hpp"
 
 #include <cstdio>
+#include <lb/ci/ci_suite.hpp>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/ci_suite.hpp>
 #include <memory>
 
 namespace lb::app {

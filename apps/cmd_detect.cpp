@@ -3,7 +3,7 @@
 
 #include <cstdio>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <memory>
 #include <optional>
 #include <string>

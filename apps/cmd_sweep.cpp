@@ -5,7 +5,7 @@
 
 #include <cstdio>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/sweep.hpp>
+#include <lb/sweeps/sweep.hpp>
 #include <memory>
 
 namespace lb::app {

@@ -4,11 +4,11 @@
 // error is the usual one line (exit 2); what loads but cannot take effect is a warning.
 #include <cstdio>
 #include <filesystem>
+#include <lb/ci/ci_suite.hpp>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/ci_suite.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/scenarios/study.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
+#include <lb/sweeps/study.hpp>
 #include <memory>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 // libFuzzer target: KITTI label_2 and calib text files (the same bytes through both readers),
 // and the ground truth built from an accepted pair.
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 
 #include "fuzz_util.hpp"
 

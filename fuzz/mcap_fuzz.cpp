@@ -1,7 +1,7 @@
 // libFuzzer target: the MCAP reader and the PointCloud2 CDR decoder, as `lidarbench detect X.mcap`
 // (read_replay_input -> read_mcap_clouds) calls them: every record decoded, every CRC checked,
 // the bag's only PointCloud2 topic turned into frames.
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 
 #include "fuzz_util.hpp"
 

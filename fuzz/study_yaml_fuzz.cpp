@@ -1,7 +1,7 @@
 // libFuzzer target: the study loader (lidarbench sweep STUDY) on arbitrary text. The label puts
 // the study in fuzz/corpus/study_yaml/, so `base: ../scenario_yaml/minimal.yaml` resolves to a
 // seed scenario; every point is validated by the scenario loader, as load_study_file does.
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <string>
 
 #include "fuzz_util.hpp"

@@ -5,10 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <lb/ci/ci_suite.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/assertions.hpp>
-#include <lb/scenarios/ci_suite.hpp>
 #include <lb/scenarios/junit.hpp>
 #include <map>
 #include <sstream>

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/detectors/detector.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <string>
 #include <utility>

@@ -2,8 +2,8 @@
 // hand-written outputs with exact values (no benchmark is run here).
 #include <gtest/gtest.h>
 
+#include <lb/bench/bench_report.hpp>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/bench_report.hpp>
 #include <nlohmann/json.hpp>
 
 namespace {

@@ -101,6 +101,65 @@ TEST(ChildProcess, CpuTimeAndPeakMemoryComeBack) {
   fs::remove_all(kDir);
 }
 
+// Pinned to one CPU, stdout to the log and stderr left to the parent, waited for (bench's use).
+TEST(ChildProcess, PinnedAndWaitedFor) {
+  fs::create_directories(kDir);
+  const fs::path log = kDir / "pin.log";
+  lb::SpawnOptions o;
+  o.log_path = log.string();
+  o.stderr_to_log = false;
+  o.own_group = false;
+  o.cpus = 1;
+  const lb::ChildPoll p = lb::wait_child(
+      lb::spawn_child({"/bin/sh", "-c", "grep Cpus_allowed_list /proc/self/status"}, o, "test"));
+  EXPECT_EQ(p.exit_code, 0);
+  const std::string text = read_all(log);
+  EXPECT_EQ(text.find(','), std::string::npos) << text;  // one CPU: "N", no list
+  EXPECT_EQ(text.find('-'), std::string::npos) << text;  // and no range
+  o.search_path = true;                                  // a bare name from PATH
+  EXPECT_EQ(lb::wait_child(lb::spawn_child({"true"}, o, "test")).exit_code, 0);
+  o.search_path = false;
+  EXPECT_EQ(lb::wait_child(lb::spawn_child({"true"}, o, "test")).exit_code, 127);
+  o.log_path = (kDir / "no_such_dir" / "x.log").string();
+  EXPECT_EQ(lb::wait_child(lb::spawn_child({"/bin/true"}, o, "test")).exit_code, 126);
+  fs::remove_all(kDir);
+}
+
+// The pool of ci and sweep: at most `jobs` at a time, each back with its tag, one past the
+// timeout killed, stop_all ending the rest.
+TEST(ChildPool, JobsAtATimeTagsAndTimeouts) {
+  fs::create_directories(kDir);
+  lb::ChildPool pool(2, 2.0);
+  EXPECT_TRUE(pool.empty());
+  const auto log = [](int i) {
+    return lb::SpawnOptions{(kDir / (std::to_string(i) + ".log")).string()};
+  };
+  pool.start(7, {"/bin/sh", "-c", "echo seven; exit 7"}, log(7), "test");
+  EXPECT_FALSE(pool.full());
+  pool.start(9, {"/bin/sh", "-c", "sleep 30"}, log(9), "test");
+  EXPECT_TRUE(pool.full());
+  std::vector<lb::ChildPool::Ended> ended;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (ended.size() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
+    for (const auto& e : pool.reap()) ended.push_back(e);
+    pool.pause();
+  }
+  ASSERT_EQ(ended.size(), 2u);
+  EXPECT_EQ(ended[0].tag, 7u);
+  EXPECT_EQ(ended[0].poll.exit_code, 7);
+  EXPECT_FALSE(ended[0].poll.timed_out);
+  EXPECT_EQ(ended[1].tag, 9u);
+  EXPECT_TRUE(ended[1].poll.timed_out);  // killed at 2 s, not left to sleep 30
+  EXPECT_GE(ended[1].wall_s, 2.0);
+  EXPECT_TRUE(pool.empty());
+  EXPECT_EQ(read_all(kDir / "7.log"), "seven\n");
+  pool.start(1, {"/bin/sh", "-c", "sleep 30"}, log(1), "test");
+  pool.stop_all();
+  EXPECT_TRUE(pool.empty());
+  EXPECT_TRUE(pool.reap().empty());
+  fs::remove_all(kDir);
+}
+
 TEST(ChildProcess, TheLastLinesOfALog) {
   fs::create_directories(kDir);
   const fs::path log = kDir / "e.log";

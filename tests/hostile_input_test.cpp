@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/scenarios/run_folder.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/pcap.hpp>

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <map>
 #include <utility>
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <map>
 #include <utility>
 

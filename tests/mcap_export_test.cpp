@@ -10,9 +10,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/scenarios/mcap_export.hpp>
 #include <lb/scenarios/offline_eval.hpp>
-#include <lb/scenarios/replay.hpp>
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>

@@ -7,8 +7,8 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/point_stats.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/report/report.hpp>
-#include <lb/scenarios/replay.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <limits>
 

@@ -10,8 +10,8 @@
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
-#include <lb/scenarios/replay.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <nlohmann/json.hpp>

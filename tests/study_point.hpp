@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <string>
 
 namespace lb_test {

@@ -1,4 +1,4 @@
-// A sweep's costs and missing points (scenarios/src/sweep_costs.cpp) and the progress line of
+// A sweep's costs and missing points (sweeps/src/sweep_costs.cpp) and the progress line of
 // long work (scenarios/src/progress.cpp): cost.json -> costs.csv and its summary, the reasons
 // the merge gives for each kind of missing point, Slurm's array syntax, and progress lines in a
 // log (not a terminal) at their interval, silent with --quiet.
@@ -11,12 +11,12 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/progress.hpp>
-#include <lb/scenarios/study.hpp>
-#include <lb/scenarios/sweep.hpp>
+#include <lb/sweeps/study.hpp>
+#include <lb/sweeps/sweep.hpp>
 #include <string>
 #include <thread>
 
-#include "../scenarios/src/sweep_manifest.hpp"
+#include "../sweeps/src/sweep_manifest.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;

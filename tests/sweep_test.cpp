@@ -12,8 +12,8 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/scenarios/study.hpp>
-#include <lb/scenarios/sweep.hpp>
+#include <lb/sweeps/study.hpp>
+#include <lb/sweeps/sweep.hpp>
 #include <string>
 
 namespace fs = std::filesystem;

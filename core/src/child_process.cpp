@@ -7,10 +7,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <thread>
 
 namespace lb {
 namespace {
@@ -135,6 +137,49 @@ std::string latest_log_lines(const std::vector<std::string>& log_paths) {
     if (!line.empty()) out += (out.empty() ? "" : " | ") + line;
   }
   return out;
+}
+
+ChildPool::ChildPool(std::size_t jobs, double timeout_s)
+    : jobs_(std::max<std::size_t>(1, jobs)), timeout_s_(timeout_s) {}
+
+void ChildPool::start(std::size_t tag, std::vector<std::string> args, const SpawnOptions& options,
+                      const char* who) {
+  SpawnOptions o = options;
+  o.own_group = true;  // a timeout or stop_all ends it and everything it started
+  const pid_t pid = spawn_child(std::move(args), o, who);
+  running_.push_back({tag, pid, o.log_path, std::chrono::steady_clock::now()});
+}
+
+std::vector<ChildPool::Ended> ChildPool::reap() {
+  std::vector<Ended> ended;
+  for (auto it = running_.begin(); it != running_.end();) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
+    const ChildPoll p = poll_child(it->pid, elapsed, timeout_s_);
+    if (!p.ended) {
+      ++it;
+      continue;
+    }
+    ended.push_back({it->tag, p, elapsed});
+    it = running_.erase(it);
+  }
+  return ended;
+}
+
+void ChildPool::stop_all() {
+  for (const Child& c : running_) kill(-c.pid, SIGTERM);
+  for (const Child& c : running_) waitpid(c.pid, nullptr, 0);
+  running_.clear();
+}
+
+std::string ChildPool::latest_lines() const {
+  std::vector<std::string> logs;
+  for (const Child& c : running_) logs.push_back(c.log);
+  return latest_log_lines(logs);
+}
+
+void ChildPool::pause() const {
+  if (!running_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
 }  // namespace lb

@@ -8,7 +8,7 @@
 #include <lb/scenarios/junit.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 
-#include "json_path.hpp"
+#include <lb/formats/json_path.hpp>
 
 namespace lb {
 namespace {

@@ -17,8 +17,8 @@
 #include <optional>
 #include <set>
 
+#include <lb/scenarios/partial_folder.hpp>
 #include "eval_roi.hpp"
-#include "partial_folder.hpp"
 
 namespace lb {
 namespace fs = std::filesystem;

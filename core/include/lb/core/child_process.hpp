@@ -5,6 +5,8 @@
 // started on a timeout) or waited for.
 #include <sys/types.h>
 
+#include <chrono>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -47,5 +49,46 @@ std::string last_log_line(const std::string& path, std::size_t max_chars = 160);
 
 // The running children's latest lines, " | "-separated, for a pool's own progress line.
 std::string latest_log_lines(const std::vector<std::string>& log_paths);
+
+// The children of `lidarbench ci` and `sweep`: at most `jobs` at a time, each with a tag (the
+// caller's index) and its log; reap() hands back those that ended (killing those past the
+// timeout), stop_all() ends the rest (SIGTERM to each group, then waits).
+class ChildPool {
+ public:
+  struct Ended {
+    std::size_t tag = 0;
+    ChildPoll poll;
+    double wall_s = 0.0;  // start to reap [s]
+  };
+
+  ChildPool(std::size_t jobs, double timeout_s);
+  ~ChildPool() { stop_all(); }
+  ChildPool(const ChildPool&) = delete;
+  ChildPool& operator=(const ChildPool&) = delete;
+
+  bool full() const { return running_.size() >= jobs_; }
+  bool empty() const { return running_.empty(); }
+  // Starts args[0] in its own process group, output into options.log_path.
+  void start(std::size_t tag, std::vector<std::string> args, const SpawnOptions& options,
+             const char* who);
+  // One non-blocking look at every running child; those that ended, in start order.
+  std::vector<Ended> reap();
+  void stop_all();
+  // The running children's latest log lines (latest_log_lines), for the pool's progress line.
+  std::string latest_lines() const;
+  // A short sleep (20 ms) between looks while children run.
+  void pause() const;
+
+ private:
+  struct Child {
+    std::size_t tag;
+    pid_t pid;
+    std::string log;
+    std::chrono::steady_clock::time_point start;
+  };
+  std::size_t jobs_;
+  double timeout_s_;
+  std::vector<Child> running_;
+};
 
 }  // namespace lb

@@ -2,9 +2,9 @@
 // are those registered in bench/*_bench.cpp; a renamed benchmark shows up in `missing`.
 #include <cmath>
 #include <cstdio>
+#include <lb/bench/bench_report.hpp>
 #include <lb/core/error.hpp>
 #include <lb/detectors/fcnn_config.hpp>
-#include <lb/scenarios/bench_report.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <map>
 #include <sstream>
 

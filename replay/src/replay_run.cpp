@@ -7,13 +7,13 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/point_stats.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/report/report.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
-#include <lb/scenarios/replay.hpp>
 #include <memory>
 #include <set>
 
-#include "partial_folder.hpp"
+#include <lb/scenarios/partial_folder.hpp>
 
 namespace lb {
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/run_folder.hpp>
-#include <lb/scenarios/sweep.hpp>
+#include <lb/sweeps/sweep.hpp>
 #include <sstream>
 
 #include "sweep_manifest.hpp"

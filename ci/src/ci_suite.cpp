@@ -2,23 +2,19 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <lb/ci/ci_suite.hpp>
 #include <lb/core/child_process.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
-#include <lb/scenarios/ci_suite.hpp>
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <map>
 #include <sstream>
-#include <thread>
 
 namespace lb {
 namespace fs = std::filesystem;
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs) {
   std::vector<std::string> files;
@@ -38,21 +34,16 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs) {
   return files;
 }
 
-// A started run process.
-struct Child {
-  std::size_t index = 0;
-  pid_t pid = -1;
-  Clock::time_point start;
-};
-
-pid_t spawn(const std::string& exe, const CiScenario& s, const fs::path& run_dir) {
+// Starts the scenario's run process in the pool, tagged with its index.
+void spawn(ChildPool& pool, std::size_t index, const std::string& exe, const CiScenario& s,
+           const fs::path& run_dir) {
   fs::create_directories(run_dir);
   // A previous suite's files must not stand in for this run's.
   fs::remove(run_dir / eval::kResultsJson);
   fs::remove(run_dir / "junit.xml");
   // Not --quiet: the run's progress lines go to its log, and the suite's line shows the latest.
-  return spawn_child({exe, "run", s.file, "--out", run_dir.string()},
-                     {(run_dir / "ci.log").string()}, "ci");
+  pool.start(index, {exe, "run", s.file, "--out", run_dir.string()},
+             {(run_dir / "ci.log").string()}, "ci");
 }
 
 // After the process ended: assertions from results.json and the verdict.
@@ -90,23 +81,16 @@ void print_done(const CiRunResult& r, std::size_t done, std::size_t total) {
   std::fflush(stdout);
 }
 
-// Polls the running children; returns those that ended (and reaps them).
-void reap(std::vector<Child>& running, std::vector<CiRunResult>& runs, const CiOptions& opt,
+// The ended runs: their status, assertions and verdict.
+void reap(ChildPool& pool, std::vector<CiRunResult>& runs, const CiOptions& opt,
           std::size_t& done) {
-  for (auto it = running.begin(); it != running.end();) {
-    CiRunResult& r = runs[it->index];
-    const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
-    const ChildPoll p = poll_child(it->pid, elapsed, opt.timeout_s);
-    if (!p.ended) {
-      ++it;
-      continue;
-    }
-    r.timed_out = p.timed_out;
-    r.exit_code = p.exit_code;
-    r.wall_s = elapsed;
+  for (const ChildPool::Ended& e : pool.reap()) {
+    CiRunResult& r = runs[e.tag];
+    r.timed_out = e.poll.timed_out;
+    r.exit_code = e.poll.exit_code;
+    r.wall_s = e.wall_s;
     judge(r, opt.out_dir / r.scenario.name);
     if (opt.progress) print_done(r, ++done, runs.size());
-    it = running.erase(it);
   }
 }
 
@@ -138,24 +122,15 @@ CiReport run_ci_suite(const std::vector<CiScenario>& scenarios, const CiOptions&
     report.runs.back().scenario = s;
   }
   fs::create_directories(opt.out_dir);
-  std::vector<Child> running;
   std::size_t next = 0, done = 0;
-  const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
+  ChildPool pool(static_cast<std::size_t>(std::max(1, opt.jobs)), opt.timeout_s);
   Progress progress("ci", static_cast<double>(scenarios.size()), "runs", opt.progress);
-  while (next < scenarios.size() || !running.empty()) {
-    while (next < scenarios.size() && running.size() < jobs) {
-      const fs::path run_dir = opt.out_dir / scenarios[next].name;
-      running.push_back(Child{next, spawn(opt.exe, scenarios[next], run_dir), Clock::now()});
-      ++next;
-    }
-    reap(running, report.runs, opt, done);
-    if (progress.due()) {
-      std::vector<std::string> logs;
-      for (const Child& c : running)
-        logs.push_back((opt.out_dir / scenarios[c.index].name / "ci.log").string());
-      progress.update(static_cast<double>(done), latest_log_lines(logs));
-    }
-    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (next < scenarios.size() || !pool.empty()) {
+    for (; next < scenarios.size() && !pool.full(); ++next)
+      spawn(pool, next, opt.exe, scenarios[next], opt.out_dir / scenarios[next].name);
+    reap(pool, report.runs, opt, done);
+    if (progress.due()) progress.update(static_cast<double>(done), pool.latest_lines());
+    pool.pause();
   }
   progress.finish();
   for (const CiRunResult& r : report.runs) report.exit_code |= r.passed ? 0 : 1;

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <lb/scenarios/run_folder.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/scenarios/study.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
+#include <lb/sweeps/study.hpp>
 #include <set>
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "json_path.hpp"
+#include <lb/formats/json_path.hpp>
 
 namespace lb {
 

@@ -6,10 +6,10 @@
 #include <lb/core/error.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/formats/csv.hpp>
-#include <lb/scenarios/sweep.hpp>
+#include <lb/sweeps/sweep.hpp>
 #include <sstream>
 
-#include "json_path.hpp"
+#include <lb/formats/json_path.hpp>
 #include "sweep_manifest.hpp"
 
 namespace lb {

@@ -2,7 +2,7 @@
 // A sweep folder's own files (docs/sweeps.md): DIR/sweep.json names the study's grid, so that
 // `sweep merge DIR` needs nothing else; points/NNNN/point.json names one point's values.
 #include <filesystem>
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>

@@ -1,7 +1,7 @@
 // Replay input from a ROS 2 bag in MCAP: the PointCloud2 messages of one topic as frames
 // (docs/ros2.md, "Your own recording").
 #include <lb/core/error.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <lb/sensors/ros2_msgs.hpp>
 #include <set>

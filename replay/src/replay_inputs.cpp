@@ -3,7 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <limits>

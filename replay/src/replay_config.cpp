@@ -1,6 +1,6 @@
 // The --config YAML of `lidarbench detect` (docs/replay.md).
+#include <lb/replay/replay.hpp>
 #include <lb/scenarios/detector_yaml.hpp>
-#include <lb/scenarios/replay.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 
 namespace lb {

@@ -4,7 +4,7 @@
 // (Slurm job arrays, Kubernetes Indexed Jobs), then one table DIR/sweep.csv and a report.
 #include <cstddef>
 #include <filesystem>
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <optional>
 #include <string>
 #include <vector>

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <lb/eval/association.hpp>
 #include <lb/eval/metrics_stats.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 
 namespace lb {
 

@@ -2,21 +2,18 @@
 // points/NNNN.tmp/, renamed to points/NNNN/ when its results are there (a killed sweep leaves
 // only .tmp folders, which a rerun redoes).
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/child_process.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/run_folder.hpp>
-#include <lb/scenarios/sweep.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
-#include <thread>
+#include <lb/sweeps/sweep.hpp>
 
 #include "sweep_manifest.hpp"
 
@@ -24,16 +21,8 @@ namespace lb {
 namespace fs = std::filesystem;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) { g_stop = true; }
-
-struct Child {
-  std::size_t slot = 0;  // in the report
-  pid_t pid = -1;
-  Clock::time_point start;
-};
 
 fs::path point_dir(const fs::path& dir, std::size_t i, const char* suffix = "") {
   return dir / (sweep_point_folder(i) + suffix);
@@ -56,9 +45,9 @@ fs::path prepare_point(const Study& s, const fs::path& dir, std::size_t i) {
 }
 
 // Not --quiet: the run's progress lines go to its log, and the sweep's line shows the latest.
-pid_t spawn(const std::string& exe, const fs::path& folder) {
-  return spawn_child({exe, "run", (folder / "scenario.yaml").string(), "--out", folder.string()},
-                     {(folder / kSweepLog).string()}, "sweep");
+void spawn(ChildPool& pool, std::size_t slot, const std::string& exe, const fs::path& folder) {
+  pool.start(slot, {exe, "run", (folder / "scenario.yaml").string(), "--out", folder.string()},
+             {(folder / kSweepLog).string()}, "sweep");
 }
 
 bool folder_complete(const fs::path& folder) {
@@ -102,30 +91,17 @@ void print_done(const Study& s, const SweepPointResult& r, std::size_t done, std
   std::fflush(stdout);
 }
 
-void stop_all(std::vector<Child>& running) {
-  for (const Child& c : running) kill(-c.pid, SIGTERM);
-  for (const Child& c : running) waitpid(c.pid, nullptr, 0);
-  running.clear();
-}
-
-// Polls the children; settles those that ended (a timed-out one is killed first).
-void reap(std::vector<Child>& running, SweepReport& rep, const Study& s, const SweepOptions& opt,
+// Settles the points whose process ended (one past the timeout was killed first).
+void reap(ChildPool& pool, SweepReport& rep, const Study& s, const SweepOptions& opt,
           std::size_t& done) {
-  for (auto it = running.begin(); it != running.end();) {
-    SweepPointResult& r = rep.points[it->slot];
-    const double elapsed = std::chrono::duration<double>(Clock::now() - it->start).count();
-    const ChildPoll p = poll_child(it->pid, elapsed, opt.timeout_s);
-    if (!p.ended) {
-      ++it;
-      continue;
-    }
-    r.exit_code = p.exit_code;
-    r.wall_s = elapsed;
-    r.cpu_s = p.cpu_s;
-    r.max_rss_mb = p.max_rss_mb;
-    settle(r, opt.out_dir, p.timed_out);
+  for (const ChildPool::Ended& e : pool.reap()) {
+    SweepPointResult& r = rep.points[e.tag];
+    r.exit_code = e.poll.exit_code;
+    r.wall_s = e.wall_s;
+    r.cpu_s = e.poll.cpu_s;
+    r.max_rss_mb = e.poll.max_rss_mb;
+    settle(r, opt.out_dir, e.poll.timed_out);
     if (opt.progress) print_done(s, r, ++done, rep.points.size());
-    it = running.erase(it);
   }
 }
 
@@ -136,29 +112,21 @@ void run_points(const Study& s, const SweepOptions& opt, SweepReport& rep, std::
   sa.sa_handler = on_stop_signal;
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
-  std::vector<Child> running;
-  const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
+  ChildPool pool(static_cast<std::size_t>(std::max(1, opt.jobs)), opt.timeout_s);
   std::size_t next = 0;
   Progress progress("sweep " + s.name, static_cast<double>(rep.points.size()), "points",
                     opt.progress);
-  while (!g_stop && (next < rep.points.size() || !running.empty())) {
-    for (; next < rep.points.size() && running.size() < jobs; ++next) {
+  while (!g_stop && (next < rep.points.size() || !pool.empty())) {
+    for (; next < rep.points.size() && !pool.full(); ++next) {
       if (rep.points[next].skipped) continue;
-      const fs::path folder = prepare_point(s, opt.out_dir, rep.points[next].index);
-      running.push_back(Child{next, spawn(opt.exe, folder), Clock::now()});
+      spawn(pool, next, opt.exe, prepare_point(s, opt.out_dir, rep.points[next].index));
     }
-    reap(running, rep, s, opt, done);
-    if (progress.due()) {
-      std::vector<std::string> logs;
-      for (const Child& c : running)
-        logs.push_back(
-            (point_dir(opt.out_dir, rep.points[c.slot].index, ".tmp") / kSweepLog).string());
-      progress.update(static_cast<double>(done), latest_log_lines(logs));
-    }
-    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    reap(pool, rep, s, opt, done);
+    if (progress.due()) progress.update(static_cast<double>(done), pool.latest_lines());
+    pool.pause();
   }
   progress.finish();
-  stop_all(running);  // interrupted: the .tmp folders are redone by the next run
+  pool.stop_all();  // interrupted: the .tmp folders are redone by the next run
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   if (g_stop) throw RuntimeError("sweep: interrupted; rerun the same command to resume");

@@ -5,7 +5,7 @@
 #include <lb/core/error.hpp>
 #include <lb/eval/association.hpp>
 #include <lb/formats/kitti_classes.hpp>
-#include <lb/scenarios/replay.hpp>
+#include <lb/replay/replay.hpp>
 #include <sstream>
 
 namespace lb {

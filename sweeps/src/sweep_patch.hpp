@@ -4,7 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <lb/scenarios/study.hpp>
+#include <lb/sweeps/study.hpp>
 #include <string>
 #include <utility>
 #include <vector>

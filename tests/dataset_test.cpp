@@ -1,6 +1,7 @@
 // The synthetic dataset and the KITTI writers: file formats with exact values, the camera's
 // boxes, occlusion and difficulty, config errors, determinism, a run's tracking sequence.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -24,8 +25,11 @@ namespace {
 
 using lb_test::slurp;
 
+// Per process: ctest runs this file's tests as parallel processes, and each write_yaml clears
+// the folder (two of them racing failed one with "Directory not empty").
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lb_dataset_test_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("lb_dataset_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -33,15 +33,24 @@ std::vector<lb::ParamSpec> table(Config& c) {
               {{"red", Colour::kRed}, {"green", Colour::kGreen}, {"blue", Colour::kBlue}})};
 }
 
-// The error apply_params gives for `params`, or "" when it accepts them.
-std::string error_of(const lb::DetectorParams& params) {
-  Config c;
+// The std::invalid_argument `parse` throws for `params`, or "" when it accepts them.
+template <class Parse>
+std::string error_from(Parse parse, const lb::DetectorParams& params) {
   try {
-    lb::apply_params(table(c), params);
+    parse(params);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
   return "";
+}
+
+std::string error_of(const lb::DetectorParams& params) {
+  return error_from(
+      [](const lb::DetectorParams& p) {
+        Config c;
+        lb::apply_params(table(c), p);
+      },
+      params);
 }
 
 TEST(DetectorParams, FillsEachFieldAndKeepsTheDefaults) {
@@ -90,23 +99,12 @@ TEST(DetectorParams, KeysInTableOrder) {
 // geometric and fcnn answer the same text the same way: both reject a non-finite number and
 // accept the same boolean words (fcnn took only true/false before the shared parser).
 TEST(DetectorParams, GeometricAndFcnnShareTheRules) {
-  const auto fcnn_error = [](const lb::DetectorParams& p) -> std::string {
-    try {
-      lb::DetectorParams q = p;
-      q.emplace("model", "m.onnx");
-      lb::parse_fcnn_params(q);
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
+  const auto fcnn_error = [](lb::DetectorParams p) {
+    p.emplace("model", "m.onnx");
+    return error_from(lb::parse_fcnn_params, p);
   };
-  const auto geometric_error = [](const lb::DetectorParams& p) -> std::string {
-    try {
-      lb::parse_geometric_params(p, false);
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
+  const auto geometric_error = [](const lb::DetectorParams& p) {
+    return error_from([](const lb::DetectorParams& q) { lb::parse_geometric_params(q, false); }, p);
   };
   EXPECT_EQ(fcnn_error({{"range_m", "nan"}}), "range_m: 'nan' is not a number");
   EXPECT_EQ(geometric_error({{"grid_range_m", "nan"}}), "grid_range_m: 'nan' is not a number");

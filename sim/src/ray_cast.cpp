@@ -36,32 +36,20 @@ inline void read_hit(const RayScene::Impl& scene, const RayBatch& ray, std::size
 // Whether the segment org + t dir, t in [0, tfar], can meet the box. Conservative: the box is
 // padded (by far more than float rounding over a LiDAR's range) and a NaN slab (dir 0 on the
 // box's face) counts as a meeting.
-bool may_meet(const ActorBounds& box, float ox, float oy, float oz, float dx, float dy, float dz,
-              float tfar) {
+bool may_meet(const Eigen::AlignedBox3f& box, float ox, float oy, float oz, float dx, float dy,
+              float dz, float tfar) {
   constexpr float kPadM = 0.05f;
-  if (box.empty()) return false;  // no actor has a triangle
+  if (box.isEmpty()) return false;  // no actor has a triangle
   const float o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
   float t0 = 0.0f, t1 = tfar;
   for (int k = 0; k < 3; ++k) {
     const float inv = 1.0f / d[k];
-    float a = (box.lower[k] - kPadM - o[k]) * inv, b = (box.upper[k] + kPadM - o[k]) * inv;
+    float a = (box.min()[k] - kPadM - o[k]) * inv, b = (box.max()[k] + kPadM - o[k]) * inv;
     if (a > b) std::swap(a, b);
     if (a > t0) t0 = a;  // NaN compares false: the slab does not narrow [t0, t1]
     if (b < t1) t1 = b;
   }
   return t0 <= t1;
-}
-
-// kSplit: the static world first, then the actors nearer than its hit (tfar), unless no ray
-// can reach their box; kCombined: one call.
-void intersect1(const RayScene::Impl& scene, RTCIntersectContext& ctx, RTCRayHit& rh) {
-  if (RTCScene world = scene.world_handle()) rtcIntersect1(world, &ctx, &rh);
-  if (!scene.cast_top()) return;
-  const RTCRay& r = rh.ray;
-  if (scene.options.layout == SceneLayout::kSplit &&
-      !may_meet(scene.actor_bounds, r.org_x, r.org_y, r.org_z, r.dir_x, r.dir_y, r.dir_z, r.tfar))
-    return;
-  rtcIntersect1(scene.top, &ctx, &rh);
 }
 
 void intersect16(const RayScene::Impl& scene, RTCIntersectContext& ctx, const int* valid,
@@ -93,7 +81,7 @@ void cast_single(const RayScene::Impl& scene, RTCIntersectContext& ctx, const Ra
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  intersect1(scene, ctx, rh);
+  scene.intersect1(ctx, rh);
   read_hit(scene, rays, i, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.hit.geomID,
            rh.hit.primID, rh.hit.instID[0], out);
 }
@@ -131,6 +119,16 @@ void cast_packet(const RayScene::Impl& scene, RTCIntersectContext& ctx, const Ra
 }
 
 }  // namespace
+
+void RayScene::Impl::intersect1(RTCIntersectContext& ctx, RTCRayHit& rh) const {
+  if (RTCScene w = world_handle()) rtcIntersect1(w, &ctx, &rh);
+  if (!cast_top()) return;
+  const RTCRay& r = rh.ray;
+  if (options.layout == SceneLayout::kSplit &&
+      !may_meet(actor_bounds, r.org_x, r.org_y, r.org_z, r.dir_x, r.dir_y, r.dir_z, r.tfar))
+    return;
+  rtcIntersect1(top, &ctx, &rh);
+}
 
 void RayBatch::resize(std::size_t n) {
   for (auto* v : {&org_x, &org_y, &org_z, &dir_x, &dir_y, &dir_z, &max_range_m, &time})

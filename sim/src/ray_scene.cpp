@@ -130,19 +130,13 @@ auto* find(Scene& s, std::uint32_t actor_id) {
 }
 
 // The actor's box at both time steps, added to `into`.
-void extend(const RayScene::Impl::Actor& a, ActorBounds& into) {
+void extend(const RayScene::Impl::Actor& a, Eigen::AlignedBox3f& into) {
   if (a.box_vehicle.isEmpty()) return;
   for (const Pose* T : {&a.T_world_vehicle_t0, &a.T_world_vehicle_t1}) {
     for (int c = 0; c < 8; ++c) {
       const Eigen::Vector3d corner_vehicle =
           a.box_vehicle.corner(Eigen::AlignedBox3f::CornerType(c)).cast<double>();
-      const Eigen::Vector3f p = (*T * corner_vehicle).cast<float>();
-      if (into.empty()) {
-        into.lower = into.upper = p;
-      } else {
-        into.lower = into.lower.cwiseMin(p);
-        into.upper = into.upper.cwiseMax(p);
-      }
+      into.extend(Eigen::Vector3f((*T * corner_vehicle).cast<float>()));
     }
   }
 }
@@ -231,7 +225,7 @@ void RayScene::set_actor_motion(std::uint32_t actor_id, const Pose& T_world_vehi
 
 void RayScene::commit() {
   rtcCommitScene(impl_->top);
-  impl_->actor_bounds = {};
+  impl_->actor_bounds.setEmpty();
   for (const auto& a : impl_->actors) extend(a, impl_->actor_bounds);
 }
 
@@ -272,8 +266,7 @@ std::optional<RayHit> RayScene::cast(const Eigen::Vector3d& origin, const Eigen:
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  if (s.world_handle()) rtcIntersect1(s.world_handle(), &ctx, &rh);
-  if (s.cast_top()) rtcIntersect1(s.top, &ctx, &rh);  // kSplit: only nearer than the world hit
+  s.intersect1(ctx, rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   RayHit hit;
   hit.range_m = rh.ray.tfar;

@@ -15,14 +15,6 @@ struct RayDevice::Impl {
   RTCDevice device = nullptr;
 };
 
-// The world-space box an actor covers over the motion interval: the union of its mesh's box
-// at both time steps holds it at every ray time (Embree interpolates the transforms linearly,
-// so every vertex moves on the segment between its two end positions).
-struct ActorBounds {
-  Eigen::Vector3f lower{1.0f, 1.0f, 1.0f}, upper{-1.0f, -1.0f, -1.0f};  // empty
-  bool empty() const { return lower.x() > upper.x(); }
-};
-
 struct RayScene::Impl {
   struct Actor {
     std::uint32_t actor_id;
@@ -50,7 +42,10 @@ struct RayScene::Impl {
   std::vector<Material> world_materials;
   std::vector<std::uint32_t> world_objects;  // empty: no object labels
   std::vector<Actor> actors;
-  ActorBounds actor_bounds;  // all actors over the motion interval, as of the last commit()
+  // The world box all actors cover over the motion interval, as of the last commit(): the
+  // union of each mesh's box at both time steps holds it at every ray time (Embree interpolates
+  // the transforms linearly, so every vertex moves on the segment between its end positions).
+  Eigen::AlignedBox3f actor_bounds;
 
   // kSplit: the static world's triangles (no instance), null for an empty world; kCombined: null.
   RTCScene world_handle() const { return options.layout == SceneLayout::kSplit ? world : nullptr; }
@@ -66,6 +61,9 @@ struct RayScene::Impl {
   bool is_world(unsigned inst_id) const {
     return inst_id == RTC_INVALID_GEOMETRY_ID || inst_id == world_inst_id;
   }
+  // One ray (ray_cast.cpp): kSplit, the static world first, then the actors nearer than its
+  // hit (tfar) unless the ray cannot reach their box; kCombined, one call.
+  void intersect1(RTCIntersectContext& ctx, RTCRayHit& rh) const;
   // Labels a hit from Embree's ids (inline: once per hit of every cast).
   HitLabel label(unsigned geom_id, unsigned prim_id, unsigned inst_id) const;
   // Embree reports Ng of instanced geometry in the instance's object space: this rotates it

@@ -82,7 +82,6 @@ void validate_mirror_passes(const FcnnConfig& c) {
 
 FcnnConfig parse_fcnn_params(const DetectorParams& p) {
   FcnnConfig c;
-  c.model_path.clear();  // "" = the variant's shipped model (below)
   std::string roi;
   apply_params(specs(c, roi), p, "unknown fcnn parameter");
   if (c.precision == FcnnPrecision::kBf16 && c.backend != FcnnBackend::kOneDnn)

@@ -18,7 +18,8 @@ include(cmake/ProjectOptions.cmake)
 
 # One static library per folder, linked one way (docs/architecture.md):
 #   core <- formats ; core <- sim ; sim, formats <- sensors ; core <- detectors ;
-#   formats <- eval <- report ; all of those <- scenarios <- sweeps, replay, ci ;
+#   formats <- eval <- report ; all of those <- scenarios <- dataset <- runner (+ report) <-
+#   offline_eval, sweeps, replay, ci ;
 #   detectors <- bench ; everything <- apps ; sensors <- testing (tests and benchmarks only)
 lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
 # Text formats shared by every reader and writer: CSV lines, XML/HTML escaping, KITTI's types.
@@ -47,15 +48,24 @@ lb_add_library(lb_eval eval lb_core lb_formats)
 target_link_libraries(lb_eval PRIVATE Boost::headers)  # Boost.Graph's matching (tracking.cpp)
 # The run's report: HTML pages, gnuplot figures, the compare page (report/), on eval's results.
 lb_add_library(lb_report report lb_eval lb_formats)
-lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval lb_report yaml-cpp)
+# The scenario model and its loaders (every YAML file through Fields, validated once).
+lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
-target_link_libraries(lb_scenarios PRIVATE lb::opencv)  # camera images (dataset_camera.cpp)
-# The workflows on top of the runner, each its own library: sweeps (study files, points as child
-# processes, the table and figures), replay of recordings (`detect`), and the scenario CI suite.
-lb_add_library(lb_sweeps sweeps lb_scenarios lb_report)
-lb_add_library(lb_replay replay lb_scenarios)
-lb_add_library(lb_ci ci lb_scenarios)
+# KITTI-format data: a frame's labels (objects, occlusion from the camera, calib), dataset
+# export (`lidarbench dataset`), merges. OpenCV for the camera images (dataset_camera.cpp).
+lb_add_library(lb_dataset dataset lb_scenarios)
+target_link_libraries(lb_dataset PRIVATE lb::opencv)
+# The runner: the tick loop, its stages, checkpoints, the run folder, the run's frames read
+# back and the run as an MCAP bag; the KITTI tracking output through lb_dataset's labels.
+lb_add_library(lb_runner runner lb_dataset lb_report)
+target_link_libraries(lb_runner PRIVATE Threads::Threads)  # the detector lanes
+# The workflows on top of the runner, each its own library: offline evaluation of external
+# detections (`eval`), sweeps (study files, points as child processes, the table and figures),
+# replay of recordings (`detect`), and the scenario CI suite.
+lb_add_library(lb_offline_eval offline_eval lb_runner)
+lb_add_library(lb_sweeps sweeps lb_runner)
+lb_add_library(lb_replay replay lb_runner)
+lb_add_library(lb_ci ci lb_runner)
 # The bench report (`lidarbench bench`): figures from the benchmarks' JSON against their targets
 # (bench/src; the benchmark executables are bench/*_bench.cpp).
 lb_add_library(lb_bench bench lb_detectors)
@@ -64,7 +74,8 @@ lb_add_library(lb_testing testing lb_sensors)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(lidarbench ${app_srcs})
-target_link_libraries(lidarbench PRIVATE lb_sweeps lb_replay lb_ci lb_bench lb_scenarios CLI11::CLI11 lb_warnings)
+target_link_libraries(lidarbench PRIVATE lb_sweeps lb_replay lb_ci lb_offline_eval lb_bench CLI11::CLI11
+  lb_warnings)
 
 # The plugin SDK: the headers a detector plugin uses, as one INTERFACE target (the in-tree
 # example plugins use it too), installed with a package config so that a plugin builds out of

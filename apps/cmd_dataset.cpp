@@ -3,7 +3,7 @@
 #include "cmd_dataset.hpp"
 
 #include <cstdio>
-#include <lb/scenarios/dataset.hpp>
+#include <lb/dataset/dataset.hpp>
 #include <memory>
 #include <string>
 #include <vector>

@@ -3,7 +3,7 @@
 
 #include <cstdio>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/offline_eval.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <memory>
 #include <string>
 

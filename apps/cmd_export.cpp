@@ -3,7 +3,7 @@
 
 #include <cstdio>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/mcap_export.hpp>
+#include <lb/runner/mcap_export.hpp>
 #include <memory>
 #include <string>
 

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <lb/core/error.hpp>
 #include <lb/core/limits.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/assertions.hpp>
-#include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <memory>
 

@@ -2,7 +2,7 @@
 // (lb::build_world_mesh) with box vans around, 16-wide packets against single rays, with and
 // without sensor motion during the sweep. Counter rays_per_s: rays cast per second, one core.
 // The project's path (split scene, packets of one laser over 16 firings) keeps the names that
-// scenarios/src/bench_report.cpp parses; the `baseline_*` cases are the former path (one
+// bench/src/bench_report.cpp parses; the `baseline_*` cases are the former path (one
 // top-level scene with the world instanced, one packet per firing) and single steps between,
 // measured in the same run so their ratios hold on a loaded machine (docs/performance.md).
 #include <benchmark/benchmark.h>

@@ -9,7 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
-#include <lb/scenarios/runner.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <string>
 

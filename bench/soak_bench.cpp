@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
-#include <lb/scenarios/runner.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <numeric>
 #include <string>

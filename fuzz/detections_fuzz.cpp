@@ -1,6 +1,6 @@
 // libFuzzer target: the offline-eval detections reader (lidarbench eval), the same text as a
 // KITTI-layout file and as detections.csv.
-#include <lb/scenarios/offline_eval.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <string>
 
 #include "fuzz_util.hpp"

@@ -4,7 +4,7 @@ file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${test_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE lb_sweeps lb_replay lb_ci lb_bench lb_scenarios lb_testing GTest::gtest_main lb_warnings)
+  target_link_libraries(${name} PRIVATE lb_sweeps lb_replay lb_ci lb_offline_eval lb_bench lb_testing GTest::gtest_main lb_warnings)
   target_compile_definitions(${name} PRIVATE
     LB_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
     LB_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

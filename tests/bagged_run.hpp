@@ -3,7 +3,7 @@
 // (run.mcap), geometric without tracking: the run the MCAP export and the bag evaluation tests
 // read (mcap_export_test.cpp, offline_eval_objects_test.cpp).
 #include <filesystem>
-#include <lb/scenarios/runner.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <string>
 

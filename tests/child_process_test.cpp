@@ -1,4 +1,4 @@
-// The child processes of `lidarbench ci` and `lidarbench sweep` (scenarios/src/child_process):
+// The child processes of `lidarbench ci` and `lidarbench sweep` (core/src/child_process.cpp):
 // output into the log, exit codes and signals decoded, a timeout kills the child's group.
 #include <gtest/gtest.h>
 #include <unistd.h>

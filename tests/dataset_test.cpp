@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/dataset.hpp>
-#include <lb/scenarios/runner.hpp>
+#include <lb/dataset/dataset.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sim/ray_scene.hpp>

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_model.hpp>
-#include <lb/scenarios/dataset.hpp>
 #include <sstream>
 
 namespace fs = std::filesystem;

@@ -18,7 +18,7 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/replay/replay.hpp>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/runner/run_folder.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/pcap.hpp>
 #include <sstream>
@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "../scenarios/src/checkpoint.hpp"
+#include "../runner/src/checkpoint.hpp"
 #include "cli_cases.hpp"
 #include "test_util.hpp"
 

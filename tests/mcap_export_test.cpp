@@ -1,4 +1,4 @@
-// The run folder as a ROS 2 bag (scenarios/include/lb/scenarios/mcap_export.hpp): a 1 s run
+// The run folder as a ROS 2 bag (scenarios/include/lb/runner/mcap_export.hpp): a 1 s run
 // with outputs.mcap writes run.mcap; every channel and message count is checked against the run
 // folder (and by Foxglove's readers, the DetectedObjects box by box), the export is
 // byte-identical, the clouds equal the PCD frames, and `detect --topic` on the bag gives the
@@ -10,10 +10,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <lb/replay/replay.hpp>
-#include <lb/scenarios/mcap_export.hpp>
-#include <lb/scenarios/offline_eval.hpp>
-#include <lb/scenarios/runner.hpp>
+#include <lb/runner/mcap_export.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/mcap.hpp>

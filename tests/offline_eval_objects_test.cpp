@@ -1,5 +1,5 @@
 // Autoware's DetectedObjects scored by `eval --format mcap` and written by the MCAP export
-// (scenarios/src/offline_eval_objects.cpp, offline_eval_mcap.cpp; docs/ros2.md): the box rules
+// (sensors/src/ros2_boxes.cpp, offline_eval/src/mcap_detections.cpp; docs/ros2.md): the box rules
 // one by one; a 1 s run's bag, whose /perception/geometric/objects (base_link, stamped at the
 // sweep start) give the run's own figures, also as the older autoware_auto type and as tier4's
 // DetectedObjectsWithFeature; empty messages, a truncated one, an unsupported type; and a bag
@@ -10,22 +10,22 @@
 #include <cmath>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/mcap_export.hpp>
-#include <lb/scenarios/offline_eval.hpp>
-#include <lb/scenarios/runner.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
+#include <lb/runner/mcap_export.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <lb/sensors/ros2_objects.hpp>
 #include <nlohmann/json.hpp>
 
-#include "../scenarios/src/offline_eval_objects.hpp"
+#include <lb/sensors/ros2_boxes.hpp>
 #include "bagged_run.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
 namespace ros2 = lb::ros2;
-using lb::detail::detected_object_of;
-using lb::detail::obstacle_of;
+using lb::ros2::detected_object_of;
+using lb::ros2::obstacle_of;
 
 namespace {
 

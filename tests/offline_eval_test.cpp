@@ -15,8 +15,8 @@
 #include <lb/detectors/detector.hpp>
 #include <lb/eval/results.hpp>
 #include <lb/formats/kitti_classes.hpp>
-#include <lb/scenarios/offline_eval.hpp>
-#include <lb/scenarios/runner.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <random>

@@ -15,7 +15,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/detectors/fcnn_model.hpp>
-#include <lb/scenarios/runner.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <nlohmann/json.hpp>
 #include <set>

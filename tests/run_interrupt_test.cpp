@@ -8,12 +8,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/runner/run_folder.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 
-#include "../scenarios/src/checkpoint.hpp"
+#include "../runner/src/checkpoint.hpp"
 #include "cli_cases.hpp"
 #include "test_util.hpp"
 

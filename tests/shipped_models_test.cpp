@@ -11,8 +11,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_model.hpp>
-#include <lb/scenarios/dataset.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 

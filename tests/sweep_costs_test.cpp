@@ -1,5 +1,5 @@
 // A sweep's costs and missing points (sweeps/src/sweep_costs.cpp) and the progress line of
-// long work (scenarios/src/progress.cpp): cost.json -> costs.csv and its summary, the reasons
+// long work (core/src/progress.cpp): cost.json -> costs.csv and its summary, the reasons
 // the merge gives for each kind of missing point, Slurm's array syntax, and progress lines in a
 // log (not a terminal) at their interval, silent with --quiet.
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/progress.hpp>
+#include <lb/core/progress.hpp>
 #include <lb/sweeps/study.hpp>
 #include <lb/sweeps/sweep.hpp>
 #include <string>

@@ -5,8 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/phases.hpp>
-#include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sim/sumo_net.hpp>

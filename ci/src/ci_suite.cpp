@@ -6,8 +6,8 @@
 #include <lb/ci/ci_suite.hpp>
 #include <lb/core/child_process.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/progress.hpp>
 #include <lb/eval/results.hpp>
-#include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <map>
 #include <sstream>

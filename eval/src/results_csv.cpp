@@ -1,5 +1,5 @@
 // per_frame.csv: one row per (frame, detector); empty cells where a value does not exist.
-// The wall time of detect() is in the run's timings.csv (scenarios/src/detection_stage.cpp),
+// The wall time of detect() is in the run's timings.csv (runner/src/detection_stage.cpp),
 // so that per_frame.csv is byte-identical for one scenario and seed.
 #include <cstdio>
 #include <cstdlib>

@@ -47,4 +47,11 @@ const char* kitti_type_of_kind(const std::string& kind) { return row_of_kind(kin
 
 ObjectClass object_class_of_kind(const std::string& kind) { return row_of_kind(kind).cls; }
 
+std::optional<ObjectClass> object_class_from_string(const std::string& s) {
+  for (ObjectClass c : {ObjectClass::kUnknown, ObjectClass::kSmallMotor, ObjectClass::kBigMotor,
+                        ObjectClass::kNonMotor, ObjectClass::kPedestrian})
+    if (s == to_string(c)) return c;
+  return object_class_of_kitti_type(s);
+}
+
 }  // namespace lb

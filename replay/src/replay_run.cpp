@@ -13,7 +13,7 @@
 #include <memory>
 #include <set>
 
-#include <lb/scenarios/partial_folder.hpp>
+#include <lb/runner/partial_folder.hpp>
 
 namespace lb {
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 #include "scenario_checks.hpp"
 
 #include <cmath>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/core/folder_name.hpp>
 #include <sstream>
 #include <tuple>
 

@@ -6,7 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/runner/run_folder.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 #include <lb/sweeps/study.hpp>

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/eval/results.hpp>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/runner/run_folder.hpp>
 #include <lb/sweeps/sweep.hpp>
 #include <sstream>
 

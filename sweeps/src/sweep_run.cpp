@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/child_process.hpp>
+#include <lb/core/progress.hpp>
 #include <lb/eval/results.hpp>
-#include <lb/scenarios/progress.hpp>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/runner/run_folder.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 #include <lb/sweeps/sweep.hpp>
 

@@ -21,4 +21,7 @@ const char* kitti_type_of(ObjectClass c);
 const char* kitti_type_of_kind(const std::string& kind);
 ObjectClass object_class_of_kind(const std::string& kind);
 
+// ObjectClass from a lidarbench class name (small_motor ...; lb::to_string) or a KITTI type.
+std::optional<ObjectClass> object_class_from_string(const std::string& s);
+
 }  // namespace lb

@@ -2,9 +2,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_features.hpp>
 #include <lb/formats/kitti_classes.hpp>
-#include <lb/scenarios/dataset.hpp>
 #include <stdexcept>
 
 namespace lb {

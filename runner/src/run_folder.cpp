@@ -7,7 +7,7 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/run_folder.hpp>
+#include <lb/runner/run_folder.hpp>
 #include <vector>
 
 namespace lb {
@@ -42,18 +42,6 @@ void RunFolder::mark_failed(const std::string& why) {
 }
 
 void RunFolder::write_info() const { write("run.json", info_.dump(2) + "\n"); }
-
-std::string folder_name_problem(const std::string& name) {
-  if (name.empty()) return "must not be empty";
-  if (name.size() > 100) return "longer than 100 characters";
-  if (name[0] == '.' || name[0] == '-') return "must not start with '.' or '-' (it names a folder)";
-  for (const char c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-')
-      return std::string("'") + c +
-             "' is not allowed: letters, digits, '.', '_' and '-' only "
-             "(it names a folder)";
-  return "";
-}
 
 nlohmann::json read_run_info(const std::filesystem::path& dir) {
   std::ifstream in(dir / "run.json");

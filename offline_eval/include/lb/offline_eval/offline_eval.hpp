@@ -2,14 +2,12 @@
 // Offline evaluation (`lidarbench eval`, docs/offline_eval.md): detections that an external
 // program made from a simulated run's exported frames (run_dir/frames/NNNNNN.{pcd,bin}) are
 // scored with the same Evaluator, metrics and report as the in-process detectors.
-//
-// Inputs from the run folder: lidar_frames.json (every LiDAR frame: index, sweep times, phase;
-// ego and target names; the mount), gt.csv (exact boxes in the sensor frame per frame), and
-// gnss.csv (RTK epochs; the target's RTK position per frame via eq. 1, as the runner does).
+// The run folder's frames come from lb/runner/run_frames.hpp.
 #include <cstdint>
 #include <filesystem>
 #include <lb/core/types.hpp>
 #include <lb/eval/metrics.hpp>
+#include <lb/runner/run_frames.hpp>
 #include <map>
 #include <optional>
 #include <string>
@@ -55,32 +53,6 @@ ExternalDetections read_detections_text(const std::string& text, const std::stri
 // Reads a file (kCsv) or a folder: kKitti NNNNNN.txt files (other extensions ignored; a .txt
 // whose name is not a number is an error), kCsv DIR/detections.csv.
 ExternalDetections read_detections(const std::filesystem::path& path, DetectionsFormat format);
-
-// ObjectClass from a lidarbench class name (small_motor ...) or a KITTI type (Car, Van ...;
-// lb/formats/kitti_classes.hpp).
-std::optional<ObjectClass> object_class_from_string(const std::string& s);
-
-// The run folder's per-frame context: what the runner gave the Evaluator, without detections.
-struct RunFrames {
-  std::string ego, target;
-  std::string frames_format;  // pcd | bin | pcap | none
-  SensorMount mount;
-  std::vector<eval::EvalFrame> frames;  // in frame order; detections empty
-  struct Sweep {
-    double t_start_s = 0.0, t_end_s = 0.0;  // simulation time [s]
-    Pose T_world_sensor_end = Pose::Identity();
-  };
-  std::vector<Sweep> sweeps;  // parallel to frames: what an exported frame file lacks
-  // How the run scored (lidar_frames.json "evaluation"; absent in runs made before it): its
-  // warm-up, and its ROI (the track's, with this margin) when roi_track.
-  double warmup_s = 0.0;
-  bool roi_track = false;
-  double roi_margin_m = 1.0;
-  std::string track;
-};
-// ConfigError (file, line, field) when lidar_frames.json or gt.csv is missing or malformed,
-// or gnss.csv is malformed (a missing gnss.csv means no RTK ground truth).
-RunFrames load_run_frames(const std::filesystem::path& run_dir);
 
 // kMcap detections of `topic` matched to the run's frames. ConfigError naming the bag and the
 // field (--topic, a message) for a missing topic, another type (the supported ones named), a

@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/dataset.hpp>
+#include <lb/dataset/dataset.hpp>
 #include <lb/sim/ray_scene.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>

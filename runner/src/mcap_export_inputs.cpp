@@ -6,12 +6,13 @@
 #include <cmath>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/mcap_export.hpp>
+#include <lb/formats/kitti_classes.hpp>
+#include <lb/runner/mcap_export.hpp>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include <lb/sensors/ros2_boxes.hpp>
 #include "csv_table.hpp"
-#include "offline_eval_objects.hpp"
 
 namespace lb::detail {
 namespace fs = std::filesystem;
@@ -191,7 +192,7 @@ std::vector<BagMessage> detector_messages(const fs::path& run_dir, const RunFram
           const Obstacle& o = it->second[j];
           const Box3 b{o.centre, o.length_m, o.width_m, o.height_m, o.yaw_rad.value_or(0.0)};
           a.markers.push_back(cube(h, name, static_cast<int>(j), b, palette(k)));
-          objects.objects.push_back(detected_object_of(o, rf.mount.T_vehicle_sensor));
+          objects.objects.push_back(ros2::detected_object_of(o, rf.mount.T_vehicle_sensor));
         }
       out.push_back(message(f.t_s, topic + "/markers", ros2::marker_array_type, ros2::encode(a)));
       out.push_back(

@@ -1,7 +1,7 @@
 // The dataset YAML (datasets/*.yaml, docs/dataset.md), read through lb::Fields.
+#include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_features.hpp>
 #include <lb/formats/kitti_classes.hpp>
-#include <lb/scenarios/dataset.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/scenarios/yaml_fields.hpp>

@@ -1,5 +1,5 @@
 // lidarbench's boxes and Autoware's DetectedObject (offline_eval_objects.hpp).
-#include "offline_eval_objects.hpp"
+#include <lb/sensors/ros2_boxes.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace lb::detail {
+namespace lb::ros2 {
 namespace {
 
 using ros2::ObjectClassification;
@@ -158,4 +158,4 @@ ros2::DetectedObject detected_object_of(const Obstacle& o, const Pose& T_vehicle
   return d;
 }
 
-}  // namespace lb::detail
+}  // namespace lb::ros2

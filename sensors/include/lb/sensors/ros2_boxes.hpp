@@ -1,11 +1,11 @@
 #pragma once
 // lidarbench's boxes and Autoware's DetectedObject (sensors' ros2_objects.hpp), both ways:
-// read by `eval --format mcap` (offline_eval_mcap.cpp), written by the MCAP export
-// (mcap_export_inputs.cpp). docs/ros2.md has the rules.
+// read by `eval --format mcap` (offline_eval/src/mcap_detections.cpp), written by the MCAP export
+// (runner/src/mcap_export_inputs.cpp). docs/ros2.md has the rules.
 #include <lb/core/types.hpp>
 #include <lb/sensors/ros2_objects.hpp>
 
-namespace lb::detail {
+namespace lb::ros2 {
 
 // The rotation's yaw about +z [rad] (ZYX Euler angles).
 double yaw_of(const ros2::Quaternion& q);
@@ -25,4 +25,4 @@ Obstacle obstacle_of(const ros2::DetectedObject& o, const ros2::PointCloud2* clu
 // UNAVAILABLE with the identity.
 ros2::DetectedObject detected_object_of(const Obstacle& o, const Pose& T_vehicle_sensor);
 
-}  // namespace lb::detail
+}  // namespace lb::ros2

@@ -7,7 +7,8 @@
 #include <lb/eval/ego_frame.hpp>
 #include <lb/eval/ground_truth.hpp>
 #include <lb/eval/results.hpp>
-#include <lb/scenarios/offline_eval.hpp>
+#include <lb/formats/kitti_classes.hpp>
+#include <lb/runner/run_frames.hpp>
 #include <map>
 #include <sstream>
 

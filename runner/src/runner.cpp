@@ -7,13 +7,13 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
+#include <lb/core/progress.hpp>
 #include <lb/core/read_file.hpp>
 #include <lb/detectors/fcnn_model.hpp>
-#include <lb/scenarios/mcap_export.hpp>
+#include <lb/runner/mcap_export.hpp>
+#include <lb/runner/run_folder.hpp>
+#include <lb/runner/runner.hpp>
 #include <lb/scenarios/phases.hpp>
-#include <lb/scenarios/progress.hpp>
-#include <lb/scenarios/run_folder.hpp>
-#include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sim/sumo_net.hpp>
 #include <lb/sim/traffic.hpp>

@@ -1,7 +1,7 @@
 // Randomised static scenes on the track: the ego and its actors as drawn (docs/dataset.md).
 #include <cmath>
+#include <lb/dataset/dataset.hpp>
 #include <lb/formats/kitti_classes.hpp>
-#include <lb/scenarios/dataset.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <random>
 

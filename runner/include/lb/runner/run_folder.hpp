@@ -2,6 +2,7 @@
 // A run folder (docs/architecture.md): every file written under a temporary name and renamed
 // when complete; run.json says "incomplete" while the run goes on and "complete" last.
 #include <filesystem>
+#include <lb/core/folder_name.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -28,11 +29,6 @@ class RunFolder {
   std::filesystem::path dir_;
   nlohmann::json info_;
 };
-
-// Why `name` cannot be a folder name under an output folder ("" when it can): a run, suite
-// member or study is written to OUT/NAME/, so "..", "." and a '/' would leave OUT (issue 26).
-// Allowed: 1 to 100 of A-Z a-z 0-9 . _ -, not starting with '.' or '-'.
-std::string folder_name_problem(const std::string& name);
 
 // Reads a run folder's run.json; null when absent or unreadable.
 nlohmann::json read_run_info(const std::filesystem::path& dir);

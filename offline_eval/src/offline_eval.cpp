@@ -8,8 +8,8 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <lb/report/report.hpp>
-#include <lb/scenarios/offline_eval.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/track_roi.hpp>
@@ -17,8 +17,8 @@
 #include <optional>
 #include <set>
 
-#include <lb/scenarios/partial_folder.hpp>
-#include "eval_roi.hpp"
+#include <lb/runner/eval_roi.hpp>
+#include <lb/runner/partial_folder.hpp>
 
 namespace lb {
 namespace fs = std::filesystem;

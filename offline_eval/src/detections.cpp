@@ -8,7 +8,7 @@
 #include <lb/core/read_file.hpp>
 #include <lb/formats/csv.hpp>
 #include <lb/formats/kitti_classes.hpp>
-#include <lb/scenarios/offline_eval.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <sstream>
 
 namespace lb {
@@ -149,13 +149,6 @@ std::optional<DetectionsFormat> detections_format_from_string(const std::string&
   if (s == "csv") return DetectionsFormat::kCsv;
   if (s == "mcap") return DetectionsFormat::kMcap;
   return std::nullopt;
-}
-
-std::optional<ObjectClass> object_class_from_string(const std::string& s) {
-  for (ObjectClass c : {ObjectClass::kUnknown, ObjectClass::kSmallMotor, ObjectClass::kBigMotor,
-                        ObjectClass::kNonMotor, ObjectClass::kPedestrian})
-    if (s == to_string(c)) return c;
-  return object_class_of_kitti_type(s);
 }
 
 ExternalDetections read_detections_text(const std::string& text, const std::string& file_label,

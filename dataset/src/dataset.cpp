@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/core/progress.hpp>
+#include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_features.hpp>
-#include <lb/scenarios/dataset.hpp>
-#include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/ray_scene.hpp>

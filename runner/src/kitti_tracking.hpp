@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <lb/core/atomic_file.hpp>
-#include <lb/scenarios/dataset.hpp>
+#include <lb/dataset/dataset.hpp>
 #include <memory>
 #include <string>
 #include <vector>

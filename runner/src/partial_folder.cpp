@@ -1,4 +1,4 @@
-#include <lb/scenarios/partial_folder.hpp>
+#include <lb/runner/partial_folder.hpp>
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>

@@ -4,7 +4,7 @@
 // line and the field on malformed input.
 #include <cstdint>
 #include <filesystem>
-#include <lb/scenarios/offline_eval.hpp>
+#include <lb/runner/run_frames.hpp>
 #include <lb/sensors/ros2_msgs.hpp>
 #include <string>
 #include <vector>

@@ -12,7 +12,7 @@
 #include <lb/sim/world.hpp>
 #include <nlohmann/json.hpp>
 
-#include "eval_roi.hpp"
+#include <lb/runner/eval_roi.hpp>
 
 namespace lb {
 namespace {

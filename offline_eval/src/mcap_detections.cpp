@@ -7,14 +7,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/mcap_export.hpp>
-#include <lb/scenarios/offline_eval.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
+#include <lb/runner/mcap_export.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <lb/sensors/ros2_msgs.hpp>
 #include <lb/sensors/ros2_objects.hpp>
 #include <vector>
 
-#include "offline_eval_objects.hpp"
+#include <lb/sensors/ros2_boxes.hpp>
 
 namespace lb {
 namespace {
@@ -41,7 +41,7 @@ Obstacle obstacle_of(const ros2::Marker& m) {
   o.length_m = m.scale.x;
   o.width_m = m.scale.y;
   o.height_m = m.scale.z;
-  o.yaw_rad = detail::yaw_of(m.orientation);
+  o.yaw_rad = ros2::yaw_of(m.orientation);
   return o;
 }
 
@@ -116,7 +116,7 @@ void place_message(const std::string& type, const std::string& cdr, const std::s
     const std::string at = "object " + std::to_string(i);
     Obstacle o;
     try {
-      o = detail::obstacle_of(msg.objects[i], clusters.empty() ? nullptr : clusters[i]);
+      o = ros2::obstacle_of(msg.objects[i], clusters.empty() ? nullptr : clusters[i]);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(at + " " + e.what());
     }

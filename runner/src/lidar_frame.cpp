@@ -1,6 +1,6 @@
 #include <cmath>
 #include <lb/core/error.hpp>
-#include <lb/scenarios/lidar_frame.hpp>
+#include <lb/runner/lidar_frame.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <lb/sim/sumo_net.hpp>
 

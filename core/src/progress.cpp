@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <lb/scenarios/progress.hpp>
+#include <lb/core/progress.hpp>
 
 namespace lb {
 namespace {

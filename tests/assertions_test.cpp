@@ -477,22 +477,3 @@ TEST(CiSuite, CollectsTheShippedSuiteAndRejectsBadInput) {
   EXPECT_THROW(lb::collect_ci_scenarios({(dir / "missing.yaml").string()}), lb::ConfigError);
   EXPECT_THROW(lb::collect_ci_scenarios({ss[0].file, ss[0].file}), lb::ConfigError);  // same name
 }
-
-// The real binary on the shipped suite, end to end (about 10 s of simulation): the built-in
-// detectors pass the suite's assertions.
-TEST(CiSuite, RealRunOfTheShippedSuite) {
-  const fs::path exe = fs::path(LB_TEST_BIN_DIR) / "lidarbench";
-  if (!fs::exists(exe)) GTEST_SKIP() << "build the lidarbench target first: " << exe;
-  const auto ss = lb::collect_ci_scenarios({std::string(LB_SOURCE_DIR) + "/scenarios/ci"});
-  lb::CiOptions opt;
-  opt.out_dir = temp_dir("ci_real");
-  opt.exe = exe.string();
-  opt.progress = false;
-  const lb::CiReport rep = lb::run_ci_suite(ss, opt);
-  ASSERT_EQ(rep.runs.size(), ss.size());
-  for (const auto& r : rep.runs) {
-    EXPECT_TRUE(r.has_results) << r.log_tail;
-    EXPECT_TRUE(r.passed) << lb::ci_summary_table(rep) << r.log_tail;
-  }
-  EXPECT_EQ(rep.exit_code, 0);
-}

@@ -1,7 +1,10 @@
 #pragma once
 // A one-second run of scenarios/ci/following.yaml with its frames as PCD and its ROS 2 bag
 // (run.mcap), geometric without tracking: the run the MCAP export and the bag evaluation tests
-// read (mcap_export_test.cpp, offline_eval_objects_test.cpp).
+// read (mcap_export_test.cpp, offline_eval_objects_test.cpp, e2e/workflow_cli_test.cpp).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
@@ -22,5 +25,20 @@ inline void run_bagged_following(const std::filesystem::path& out_dir) {
   opt.progress = false;
   lb::run_scenario(cfg, opt);
 }
+
+// One folder per process: ctest runs each case as its own process, in parallel.
+inline const std::filesystem::path kBagDir =
+    std::filesystem::temp_directory_path() / ("lb_bagged_run_" + std::to_string(::getpid()));
+inline const std::filesystem::path kBagRun = kBagDir / "run";
+
+// A test suite on the bagged run in kBagRun, made once per process and removed after.
+class BaggedRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::filesystem::remove_all(kBagDir);
+    run_bagged_following(kBagRun);
+  }
+  static void TearDownTestSuite() { std::filesystem::remove_all(kBagDir); }
+};
 
 }  // namespace lb_test

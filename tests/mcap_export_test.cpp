@@ -31,10 +31,8 @@ namespace ros2 = lb::ros2;
 
 namespace {
 
-// One folder per process: ctest runs each case as its own process, in parallel.
-const fs::path kDir =
-    fs::temp_directory_path() / ("lb_mcap_export_test_" + std::to_string(::getpid()));
-const fs::path kRun = kDir / "run";
+const fs::path& kDir = lb_test::kBagDir;
+const fs::path& kRun = lb_test::kBagRun;
 
 std::map<std::string, std::uint64_t> counts_by_topic(const lb::McapFile& f) {
   std::map<std::string, std::uint64_t> n;
@@ -65,14 +63,7 @@ std::vector<std::string> column(const fs::path& file, const std::string& name) {
 
 }  // namespace
 
-class McapExport : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(kDir);
-    lb_test::run_bagged_following(kRun);
-  }
-  static void TearDownTestSuite() { fs::remove_all(kDir); }
-};
+class McapExport : public lb_test::BaggedRun {};
 
 TEST_F(McapExport, RunWritesABagWithEveryChannel) {
   const lb::McapFile f = lb::read_mcap(kRun / "run.mcap");
@@ -267,32 +258,6 @@ TEST_F(McapExport, TopicErrors) {
   }
   in.topic = "";  // the only PointCloud2 topic
   EXPECT_EQ(lb::read_mcap_clouds(in).size(), lb::load_run_frames(kRun).frames.size());
-}
-
-TEST_F(McapExport, CliOneLineErrorsAndNothingLeft) {
-  const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
-  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
-  const lb_test::Captured ok = lb_test::capture(bin + " export mcap " + kRun.string() + " -o " +
-                                                (kDir / "cli.mcap").string() + " 2>&1");
-  EXPECT_EQ(ok.code, 0) << ok.out;
-  EXPECT_EQ(lb_test::slurp(kDir / "cli.mcap"), lb_test::slurp(kRun / "run.mcap"));
-  fs::create_directories(kDir / "broken");
-  fs::copy(kRun / "lidar_frames.json", kDir / "broken");
-  const lb_test::Captured bad =
-      lb_test::capture(bin + " export mcap " + (kDir / "broken").string() + " 2>&1");
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
-  EXPECT_NE(bad.out.find("gt.csv"), std::string::npos) << bad.out;
-  EXPECT_FALSE(fs::exists(kDir / "broken" / "run.mcap"));
-  // A truncated bag into detect: one line naming the file, exit 2.
-  const std::string whole = lb_test::slurp(kRun / "run.mcap");
-  std::ofstream(kDir / "cut.mcap", std::ios::binary) << whole.substr(0, whole.size() / 2);
-  const lb_test::Captured cut =
-      lb_test::capture(bin + " detect --detector geometric " + (kDir / "cut.mcap").string() +
-                       " --out " + (kDir / "cut_out").string() + " 2>&1");
-  EXPECT_EQ(cut.code, 2);
-  EXPECT_NE(cut.out.find("cut.mcap"), std::string::npos) << cut.out;
-  EXPECT_FALSE(fs::exists(kDir / "cut_out"));
 }
 
 TEST(McapScenario, OutputsMcapNeedsFrames) {

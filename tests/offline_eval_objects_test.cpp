@@ -29,9 +29,8 @@ using lb::ros2::obstacle_of;
 
 namespace {
 
-const fs::path kDir =
-    fs::temp_directory_path() / ("lb_eval_objects_test_" + std::to_string(::getpid()));
-const fs::path kRun = kDir / "run";
+const fs::path& kDir = lb_test::kBagDir;
+const fs::path& kRun = lb_test::kBagRun;
 const std::string kObjects = "/perception/geometric/objects";
 
 // A bag of one topic: `schema` names the type, every message its log time and CDR.
@@ -90,14 +89,7 @@ void expect_run_figures(const lb::OfflineEvalSummary& s) {
 
 }  // namespace
 
-class EvalObjects : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(kDir);
-    lb_test::run_bagged_following(kRun);
-  }
-  static void TearDownTestSuite() { fs::remove_all(kDir); }
-};
+class EvalObjects : public lb_test::BaggedRun {};
 
 TEST(ObstacleOfDetectedObject, BoxRules) {
   ros2::DetectedObject d;
@@ -284,15 +276,6 @@ TEST_F(EvalObjects, UnsupportedTypeOneLine) {
                           "visualization_msgs/msg/MarkerArray"})
       EXPECT_NE(w.find(s), std::string::npos) << s << " not in: " << w;
   }
-  const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
-  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
-  const lb_test::Captured r = lb_test::capture(
-      bin + " eval " + kRun.string() + " --detections " + (kRun / "run.mcap").string() +
-      " --format mcap --topic /tf --out " + (kDir / "cli_tf").string() + " 2>&1");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
-  EXPECT_NE(r.out.find("DetectedObjects"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(kDir / "cli_tf"));
 }
 
 // A bag of the three types written with lidarbench's writer, read by the MCAP authors' reader

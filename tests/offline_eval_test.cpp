@@ -361,25 +361,3 @@ TEST_F(OfflineEval, CorruptGroundTruthCountsNameTheField) {
     }
   }
 }
-
-TEST_F(OfflineEval, CliExitsTwoWithOneLine) {
-  const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
-  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
-  fs::create_directories(kDir / "cli_bad");
-  std::ofstream(kDir / "cli_bad" / "000001.txt") << "Car 0 0 0 0 0 0 0 1.5 2.0 -4.0 1 2 3 0\n";
-  const std::string err = (kDir / "cli.err").string();
-  const std::string cmd = bin + " eval " + (kDir / "run").string() + " --detections " +
-                          (kDir / "cli_bad").string() + " --out " + (kDir / "cli_out").string() +
-                          " 2>" + err;
-  const int rc = std::system(cmd.c_str());
-  EXPECT_EQ(WEXITSTATUS(rc), 2);
-  const std::string text = lb_test::slurp(err);
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
-  EXPECT_NE(text.find("000001.txt:1: field 'l'"), std::string::npos) << text;
-  EXPECT_FALSE(fs::exists(kDir / "cli_out"));
-  const std::string ok = bin + " eval " + (kDir / "run").string() + " --detections " +
-                         (kDir / "det.csv").string() + " --format csv --name cli --out " +
-                         (kDir / "cli_ok").string() + " >/dev/null";
-  EXPECT_EQ(WEXITSTATUS(std::system(ok.c_str())), 0);
-  EXPECT_TRUE(fs::exists(kDir / "cli_ok" / "results.json"));
-}

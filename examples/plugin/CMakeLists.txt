@@ -1,5 +1,5 @@
-# The example detector plugin, a bad-ABI fixture for tests/plugin_test.cpp and a faulty one
-# (throws / crashes on chosen frames) for tests/robustness_test.cpp.
+# The example detector plugin, a bad-ABI fixture for tests/e2e/plugin_test.cpp and a faulty one
+# (throws / crashes on chosen frames) for tests/e2e/robustness_test.cpp.
 # Added from the top-level CMakeLists.txt after add_subdirectory(tests):
 #   add_subdirectory(examples/plugin)
 # A plugin uses only lidarbench's headers (lb_plugin_sdk: never its static libraries), and Eigen
@@ -16,17 +16,12 @@ lb_add_plugin(lb_example_plugin height_grid_detector.cpp)
 lb_add_plugin(lb_bad_abi_plugin bad_abi_plugin.cpp)
 lb_add_plugin(lb_faulty_plugin faulty_plugin.cpp)
 
-# The plugin test loads both by path.
-if(TARGET plugin_test)
-  add_dependencies(plugin_test lb_example_plugin lb_bad_abi_plugin)
-  target_compile_definitions(plugin_test PRIVATE
+# The end-to-end tests load them by path: tests/e2e/plugin_test.cpp the example and the bad-ABI
+# fixture, tests/e2e/robustness_test.cpp the throwing / crashing one.
+if(TARGET e2e_test)
+  add_dependencies(e2e_test lb_example_plugin lb_bad_abi_plugin lb_faulty_plugin)
+  target_compile_definitions(e2e_test PRIVATE
     LB_EXAMPLE_PLUGIN="$<TARGET_FILE:lb_example_plugin>"
-    LB_BAD_ABI_PLUGIN="$<TARGET_FILE:lb_bad_abi_plugin>")
-endif()
-
-# The robustness test runs scenarios with the throwing / crashing fixture.
-if(TARGET robustness_test)
-  add_dependencies(robustness_test lb_faulty_plugin)
-  target_compile_definitions(robustness_test PRIVATE
+    LB_BAD_ABI_PLUGIN="$<TARGET_FILE:lb_bad_abi_plugin>"
     LB_FAULTY_PLUGIN="$<TARGET_FILE:lb_faulty_plugin>")
 endif()

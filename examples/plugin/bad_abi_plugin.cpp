@@ -1,5 +1,5 @@
 // A test fixture, not an example: a plugin that reports a wrong ABI version, so that
-// tests/plugin_test.cpp can check the loader refuses it.
+// tests/e2e/plugin_test.cpp can check the loader refuses it.
 #include <lb/detectors/plugin.hpp>
 
 LB_PLUGIN_EXPORT int lb_plugin_abi_version() { return LB_PLUGIN_ABI_VERSION + 1000; }

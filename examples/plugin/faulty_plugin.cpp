@@ -1,5 +1,5 @@
 // A test fixture, not an example: a detector plugin that fails on purpose, for
-// tests/robustness_test.cpp (docs/reliability.md, "Determinism, resume, failures, soak").
+// tests/e2e/robustness_test.cpp (docs/reliability.md, "Determinism, resume, failures, soak").
 // It reports one obstacle per frame (the centroid of the returns within 30 m, a 4 x 2 x 1.5 m
 // box), and
 // - throws std::runtime_error on every frame whose index is a multiple of `throw_every`

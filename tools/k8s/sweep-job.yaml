@@ -10,7 +10,7 @@
 # The results are on the volume: copy them out with a pod that mounts it (`kubectl cp`).
 # The image (tools/k8s/Dockerfile) holds the built lidarbench on PATH and the repository at
 # /opt/lidarbench. Re-applying resumes: complete points are skipped. Checked offline against
-# the API schema in the suite (tests/k8s_manifest_test.cpp: node tools/k8s/validate.mjs).
+# the API schema in the suite (tests/e2e/k8s_manifest_test.cpp: node tools/k8s/validate.mjs).
 apiVersion: v1
 kind: PersistentVolumeClaim
 metadata:

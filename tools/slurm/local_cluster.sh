@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A single-node Slurm cluster on localhost from Debian's packages (slurm-wlm: slurmctld, slurmd,
 # the client commands; munge), every file of it in one folder, for the Slurm test of the suite
-# (tests/slurm_test.cpp) and for trying tools/slurm/sweep.sbatch by hand:
+# (tests/e2e/slurm_test.cpp) and for trying tools/slurm/sweep.sbatch by hand:
 #
 #   eval "$(tools/slurm/local_cluster.sh start DIR)"   # starts munged, slurmctld, slurmd; prints
 #                                                      # `export SLURM_CONF=DIR/slurm.conf`

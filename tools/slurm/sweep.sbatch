@@ -10,7 +10,7 @@
 # (`sweep --missing`): a cancelled or failed point is rerun alone, and the merge reports any
 # point still missing with its index and reason (exit 1). Progress lines (done/total, rate,
 # time left) appear in every task's log every LB_PROGRESS_INTERVAL_S seconds (default 10).
-# Tested on a local one-node cluster by tests/slurm_test.cpp (tools/slurm/local_cluster.sh).
+# Tested on a local one-node cluster by tests/e2e/slurm_test.cpp (tools/slurm/local_cluster.sh).
 #SBATCH --job-name=lidarbench-sweep
 #SBATCH --cpus-per-task=2
 #SBATCH --mem=4G

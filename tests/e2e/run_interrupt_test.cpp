@@ -13,13 +13,13 @@
 #include <string>
 #include <thread>
 
-#include "../runner/src/checkpoint.hpp"
+#include "../../runner/src/checkpoint.hpp"
+#include "../test_util.hpp"
 #include "cli_cases.hpp"
-#include "test_util.hpp"
 
 namespace {
 
-using namespace lb_test;  // NOLINT: the suite's harness (tests/cli_cases.hpp)
+using namespace lb_test;  // NOLINT: the suite's harness (tests/e2e/cli_cases.hpp)
 
 // ---- checkpoint ------------------------------------------------------------------------------
 
@@ -93,12 +93,10 @@ void interrupt_during_netconvert(bool whole_group) {
 }
 
 TEST(HostileSignals, SigintToTheRunDuringNetconvertLeavesItIncomplete) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built";
   interrupt_during_netconvert(false);
 }
 
 TEST(HostileSignals, CtrlCDuringNetconvertLeavesTheRunIncomplete) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built";
   interrupt_during_netconvert(true);
 }
 

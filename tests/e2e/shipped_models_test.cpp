@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "test_util.hpp"
+#include "../test_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -45,7 +45,6 @@ TEST_P(ShippedModels, HeldOutRecallIsTheModelCards) {
   const fs::path model = fs::path(kSrc) / "models" / card.model;
   ASSERT_TRUE(fs::exists(model)) << model;
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
-  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
   // A folder per model: ctest runs the two in parallel processes.
   const fs::path dir = kDir / card.name, data = dir / "eval", out = dir / "detect";
   fs::remove_all(dir);
@@ -112,7 +111,6 @@ TEST_P(ShippedApollo, HeldOutSubsetIsTheModelCards) {
   const fs::path model = fs::path(kSrc) / "models" / card.model;
   ASSERT_TRUE(fs::exists(model)) << model;
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
-  if (!fs::exists(bin)) GTEST_SKIP() << "lidarbench binary not built: " << bin;
   const fs::path dir = kDir / card.name, data = dir / "eval", out = dir / "detect";
   fs::remove_all(dir);
   lb::DatasetConfig c = lb::load_dataset_config(kSrc + "/datasets/" + card.set + ".yaml");

@@ -13,7 +13,7 @@
 
 namespace {
 
-using namespace lb_test;  // NOLINT: the suite's harness (tests/cli_cases.hpp)
+using namespace lb_test;  // NOLINT: the suite's harness (tests/e2e/cli_cases.hpp)
 
 std::vector<fs::path> shipped(const std::string& folder) {
   std::vector<fs::path> out;
@@ -24,7 +24,6 @@ std::vector<fs::path> shipped(const std::string& folder) {
 }
 
 TEST(Validate, EveryShippedScenarioStudyAndSuiteIsValid) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built";
   const fs::path dir = fresh_dir("validate_shipped");
   std::vector<fs::path> files = shipped("scenarios");
   for (const std::string f : {"scenarios/ci", "studies"})
@@ -43,7 +42,6 @@ TEST(Validate, EveryShippedScenarioStudyAndSuiteIsValid) {
 }
 
 TEST(Validate, BrokenScenarioStudyAndSuiteExitTwoWithOneLine) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built";
   const fs::path dir = fresh_dir("validate_broken");
   write(dir / "s.yaml", scenario_with("duration_s: 2", "duration_s: -1"));
   write(dir / "base.yaml", scenario_with("seed: 7", "seed: 7\nstep_s: 5"));
@@ -67,7 +65,6 @@ TEST(Validate, BrokenScenarioStudyAndSuiteExitTwoWithOneLine) {
 
 // What loads but cannot take effect: a warning, exit 0 (a study may sweep duration_s).
 TEST(Validate, TriggersThatCannotFireAreWarnings) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built";
   const fs::path dir = fresh_dir("validate_warnings");
   write(dir / "s.yaml", step_with("{at: {t_s: 0}, do: follow, target: van}\n      - {at: {t_s: "
                                   "5}, do: cruise}"));
@@ -81,7 +78,6 @@ TEST(Validate, TriggersThatCannotFireAreWarnings) {
 
 // Unknown names list the valid ones.
 TEST(Validate, UnknownSectionModelAndDetectorListTheValidNames) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built";
   const fs::path dir = fresh_dir("validate_names");
   write(dir / "a.yaml", scenario_with("Serraglio", "Nowhere"));
   write(dir / "b.yaml", scenario_with("model: vlp16", "model: vlp17"));

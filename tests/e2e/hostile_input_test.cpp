@@ -1,8 +1,8 @@
 // Hostile input (issue 26, findings 1-8): values each loader must refuse at load time (exit 2,
 // one line naming file, line and field, nothing written), resource limits derived from one
 // buffer's budget (docs/reliability.md, "Resource limits"), pcap edges. Signals and checkpoints:
-// tests/run_interrupt_test.cpp; `validate`: tests/validate_test.cpp; the harness:
-// tests/cli_cases.hpp.
+// tests/e2e/run_interrupt_test.cpp; `validate`: tests/e2e/validate_test.cpp; the harness:
+// tests/e2e/cli_cases.hpp.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -26,13 +26,13 @@
 #include <thread>
 #include <vector>
 
-#include "../runner/src/checkpoint.hpp"
+#include "../../runner/src/checkpoint.hpp"
+#include "../test_util.hpp"
 #include "cli_cases.hpp"
-#include "test_util.hpp"
 
 namespace {
 
-using namespace lb_test;  // NOLINT: the suite's harness (tests/cli_cases.hpp)
+using namespace lb_test;  // NOLINT: the suite's harness (tests/e2e/cli_cases.hpp)
 
 BadCase scenario(const std::string& name, const std::string& text, const std::string& expect) {
   return {
@@ -206,7 +206,6 @@ std::vector<BadCase> hostile_cases() {
 class HostileInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(HostileInput, ExitsTwoWithOneLineNamingTheFileAndNoOutput) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   expect_refused(GetParam(), "lb_hostile_");
 }
 

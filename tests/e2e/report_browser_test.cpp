@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "test_util.hpp"
+#include "../test_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,9 +36,8 @@ sensors:
 detectors: [geometric]
 )";
 
-#define REQUIRE_TOOLS()                                                \
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin; \
-  if (!fs::exists(kChromium))                                          \
+#define REQUIRE_TOOLS()       \
+  if (!fs::exists(kChromium)) \
   GTEST_SKIP() << kChromium << " missing (./lidarbench test installs Debian's chromium)"
 
 struct Rendered {

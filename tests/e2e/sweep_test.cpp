@@ -402,7 +402,6 @@ int run_cli(const std::string& args, const fs::path& out) {
 // local run over them (all skipped) and `sweep merge` give the same table.
 TEST(SweepCli, QuickStudyShardsMergeAndResume) {
   const fs::path exe = fs::path(LB_TEST_BIN_DIR) / "lidarbench";
-  if (!fs::exists(exe)) GTEST_SKIP() << "build the lidarbench target first: " << exe;
   const fs::path dir = temp_dir("cli"), out = dir / "sweep", log = dir / "log.txt";
   ASSERT_EQ(run_cli("sweep " + kQuick + " --count", log), 0);
   EXPECT_EQ(read(log), "4\n");

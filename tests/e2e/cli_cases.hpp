@@ -1,6 +1,6 @@
 #pragma once
-// The bad-input suite's harness (docs/reliability.md), shared by tests/bad_input_test.cpp and
-// tests/hostile_input_test.cpp: valid inputs the cases break, the real binary run on them as a
+// The bad-input suite's harness (docs/reliability.md), shared by tests/e2e/bad_input_test.cpp and
+// tests/e2e/hostile_input_test.cpp: valid inputs the cases break, the real binary run on them as a
 // child process, and the check that each case is refused at load time.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "test_util.hpp"
+#include "../test_util.hpp"
 
 namespace lb_test {
 

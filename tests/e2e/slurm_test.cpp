@@ -18,7 +18,7 @@
 #include <string>
 #include <thread>
 
-#include "test_util.hpp"
+#include "../test_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -104,15 +104,16 @@ TEST(Slurm, QuickStudyThroughTheShippedRecipeCancelledPointsAndResubmission) {
   fs::create_directories(dir / "run1");
   fs::create_directories(dir / "run2");
   const Cluster cluster(dir / "cluster");
-  const lb_test::Captured started = sh(kSrc + "/tools/slurm/local_cluster.sh start " + cluster.dir.string());
+  const lb_test::Captured started =
+      sh(kSrc + "/tools/slurm/local_cluster.sh start " + cluster.dir.string());
   ASSERT_EQ(started.code, 0) << started.out;
   setenv("SLURM_CONF", (cluster.dir / "slurm.conf").c_str(), 1);
   setenv("LIDARBENCH", exe.c_str(), 1);
   setenv("LB_PROGRESS_INTERVAL_S", "0.5", 1);
 
   // The local sweep to compare with.
-  const lb_test::Captured local = sh(exe.string() + " sweep " + kStudy + " --out " + (dir / "local").string() +
-                         " --jobs 2 --quiet");
+  const lb_test::Captured local = sh(exe.string() + " sweep " + kStudy + " --out " +
+                                     (dir / "local").string() + " --jobs 2 --quiet");
   ASSERT_EQ(local.code, 0) << local.out;
   const std::string table = lb_test::slurp(dir / "local/sweep.csv");
   ASSERT_FALSE(table.empty());

@@ -441,9 +441,6 @@ TEST(ReplayConfig, DetectorBlockAsAScenarioReadsIt) {
 // The built binary: exit 2 and no output folder for each bad input.
 TEST(ReplayCli, BadInputsExitTwoWithoutOutput) {
   const std::string bin = std::string(LB_TEST_BIN_DIR) + "/lidarbench";
-  if (!fs::exists(bin)) GTEST_SKIP() << bin << " not built";
-  if (std::system((bin + " detect --help > /dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << "lidarbench has no detect command (add_detect_command not wired in main)";
   const fs::path d = fresh_dir("cli");
   write_text(d / "short.bin", std::string(17, '\0'));
   write_text(d / "header.pcd", "not a pcd\n");

@@ -23,7 +23,7 @@
 #include <string>
 #include <thread>
 
-#include "test_util.hpp"
+#include "../test_util.hpp"
 
 namespace fs = std::filesystem;
 using lb_test::slurp;
@@ -118,11 +118,7 @@ class CleanUp : public ::testing::Environment {
 };
 const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
 
-#define REQUIRE_BIN() \
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin
-
 TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
-  REQUIRE_BIN();
   const std::string s = scenario("det", 2.0, "[geometric, " + kFcnn + "]", "pcd");
   // Threads 1, 1, 2 with the detectors side by side (the default), then serial.
   const char* threads[] = {"1", "1", "2", "2"};
@@ -178,7 +174,6 @@ TEST(Determinism, ThreadCountsGiveByteIdenticalOutputs) {
 // `precision: auto` resolves once per machine (bf16 with AVX512_BF16, else fp32): run.json says
 // which, and two runs of one seed on this machine give the same outputs byte for byte.
 TEST(Determinism, AutoPrecisionRunsAreReproducible) {
-  REQUIRE_BIN();
   const std::string fcnn = "{name: fcnn, params: {model: " + std::string(LB_SOURCE_DIR) +
                            "/models/fcnn_compact.onnx, variant: compact, grid: 256, range_m: 40, "
                            "precision: auto}}";
@@ -217,7 +212,6 @@ bool has_checkpoint(const fs::path& out) {
 }
 
 TEST(Resume, SigtermThenResumeGivesTheUninterruptedOutputs) {
-  REQUIRE_BIN();
   const std::string s = scenario("resume", 8.0, "[geometric, " + kFcnn + "]", "bin");
   const fs::path ref = kDir / "resume_ref", out = kDir / "resume_cut";
   ASSERT_EQ(run_cli("run " + s + " --out " + ref.string()).exit_code, 0);
@@ -242,7 +236,6 @@ TEST(Resume, SigtermThenResumeGivesTheUninterruptedOutputs) {
 }
 
 TEST(Resume, RefusesNothingACompleteRunAndAnotherScenario) {
-  REQUIRE_BIN();
   const std::string a = scenario("refuse_a", 1.0, "[geometric]");
   const std::string b = scenario("refuse_b", 1.5, "[geometric]");
   const fs::path empty = kDir / "refuse_empty", done = kDir / "refuse_done";
@@ -264,7 +257,6 @@ TEST(Resume, RefusesNothingACompleteRunAndAnotherScenario) {
 }
 
 TEST(DiskErrors, OutUnderARegularFile) {
-  REQUIRE_BIN();
   const std::string s = scenario("disk_file", 1.0, "[geometric]");
   std::ofstream(kDir / "a_file") << "x";
   const Cli r = run_cli("run " + s + " --out " + (kDir / "a_file" / "run").string());
@@ -276,7 +268,6 @@ TEST(DiskErrors, OutUnderARegularFile) {
 // chmod does not stop root writing: as root (CI), the run goes as user nobody (util-linux's
 // setpriv) into a folder that only its owner, root, may read.
 TEST(DiskErrors, ReadOnlyFolder) {
-  REQUIRE_BIN();
   const bool root = ::geteuid() == 0;
   const std::string s = scenario("disk_ro", 1.0, "[geometric]");
   const fs::path ro = kDir / "read_only";
@@ -296,7 +287,6 @@ TEST(DiskErrors, ReadOnlyFolder) {
 // exit 1, one line naming it, no temporaries, run.json "failed", and the files of the earlier
 // complete run in the same folder untouched.
 TEST(DiskErrors, FullDiskLeavesNoPartialFiles) {
-  REQUIRE_BIN();
   const std::string s = scenario("disk_full", 1.0, "[geometric]", "bin");
   const fs::path out = kDir / "disk_full";
   ASSERT_EQ(run_cli("run " + s + " --out " + out.string()).exit_code, 0);
@@ -334,7 +324,6 @@ TEST(DiskErrors, AtomicWriterReportsEveryFailure) {
 }
 
 TEST(FailingParts, CorruptSumoNetFailsWithOneLine) {
-  REQUIRE_BIN();
   const std::string s = scenario("bad_net", 1.0, "[geometric]");
   const fs::path out = kDir / "bad_net";
   ASSERT_EQ(run_cli("run " + s + " --out " + out.string()).exit_code, 0);
@@ -372,7 +361,6 @@ TEST(FailingParts, SumoRaisingMidRunMarksTheRunFailed) {
 }
 
 TEST(FailingParts, ThrowingPluginFailsItsFramesOnly) {
-  REQUIRE_BIN();
   const std::string both =
       scenario("throw", 2.0, "[geometric, " + kFaulty + ", params: {throw_every: 3}}]");
   const std::string alone = scenario("alone", 2.0, "[geometric]");
@@ -396,7 +384,6 @@ TEST(FailingParts, ThrowingPluginFailsItsFramesOnly) {
 // A plugin that crashes takes the process with it (no in-process recovery from SIGSEGV); the
 // checkpointed frames survive and the run resumes to the outputs it would have had.
 TEST(FailingParts, CrashingPluginKillsTheRunWhichThenResumes) {
-  REQUIRE_BIN();
   const std::string s =
       scenario("crash", 5.0, "[geometric, " + kFaulty + ", params: {crash_at_frame: 30}}]");
   const fs::path out = kDir / "crash", ref = kDir / "crash_ref";

@@ -67,7 +67,6 @@ struct BadScenario {
 class BadScenarioRun : public ::testing::TestWithParam<BadScenario> {};
 
 TEST_P(BadScenarioRun, ExitsTwoWithOneLineAndNoOutput) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const BadScenario& b = GetParam();
   const std::string file = write(std::string(b.name) + ".yaml", scenario_with(b.from, b.to));
   const fs::path out = kDir / (std::string("out_") + b.name);
@@ -105,7 +104,6 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Cli, MissingScenarioFile) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const Result r = run_cli("run /nonexistent/s.yaml --out " + (kDir / "never").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/s.yaml: no such file"), std::string::npos) << r.err;
@@ -113,7 +111,6 @@ TEST(Cli, MissingScenarioFile) {
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   EXPECT_EQ(run_cli("").exit_code, 2);
   EXPECT_EQ(run_cli("frobnicate").exit_code, 2);
   EXPECT_EQ(run_cli("lidar frame --time 1").exit_code, 2);  // --out missing
@@ -121,7 +118,6 @@ TEST(Cli, UsageErrorsExitTwo) {
 }
 
 TEST(Cli, BadTrackFileExitsTwo) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const std::string track = write("bad_track.yaml", "name: x\npolyline: [[0, 0], [1, 1]]\n");
   const Result r = run_cli("track info --track " + track);
   EXPECT_EQ(r.exit_code, 2);
@@ -129,7 +125,6 @@ TEST(Cli, BadTrackFileExitsTwo) {
 }
 
 TEST(Cli, LidarFrameOutsideTheScenario) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const std::string s = write("short.yaml", kScenario);
   const Result r =
       run_cli("lidar frame --scenario " + s + " --time 99 --out " + (kDir / "f.pcd").string());
@@ -139,7 +134,6 @@ TEST(Cli, LidarFrameOutsideTheScenario) {
 }
 
 TEST(Cli, NotAPcapExitsTwo) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const std::string f = write("not.pcap", "this is not a capture");
   const Result r = run_cli("pcap to-pcd " + f + " --out " + (kDir / "pcds").string());
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -153,7 +147,6 @@ namespace {
 // SIGINT stops a run cleanly: what was complete is kept (well-formed CSVs, no temporaries) and
 // run.json stays "incomplete", marked interrupted.
 TEST(Cli, InterruptedRunKeepsCompleteFilesAndIsMarkedIncomplete) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   const fs::path out = kDir / "interrupted";
   fs::remove_all(out);
   const std::string scenario =

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "test_util.hpp"
+#include "../test_util.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,7 +1,7 @@
 // The bad-input suite (docs/reliability.md): malformed files of every kind the binary reads, each
 // run through the real `lidarbench` binary. Every case must fail at load time with exit code 2,
 // exactly one stderr line "error: FILE[:LINE][: field 'F']: why" naming the bad file, and no
-// output folder left behind. tests/cli_test.cpp has further scenario cases (not repeated here).
+// output folder left behind. tests/e2e/cli_test.cpp has further scenario cases (not repeated here).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using namespace lb_test;  // NOLINT: the suite's harness (tests/cli_cases.hpp)
+using namespace lb_test;  // NOLINT: the suite's harness (tests/e2e/cli_cases.hpp)
 
 BadCase scenario(const std::string& name, const std::string& text, const std::string& expect) {
   return {
@@ -333,7 +333,6 @@ std::vector<BadCase> bad_cases() {
 class BadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadInput, ExitsTwoWithOneLineNamingTheFileAndNoOutput) {
-  if (!fs::exists(kBin)) GTEST_SKIP() << "binary not built: " << kBin;
   expect_refused(GetParam(), "lb_bad_input_");
 }
 

@@ -85,7 +85,7 @@ TEST_F(WorkflowCli, EvalBadKittiLineExitsTwoWithOneLine) {
 
 // The shipped suite end to end (about 10 s of simulation): the built-in detectors pass its
 // assertions.
-TEST(CiCli, RealRunOfTheShippedSuite) {
+TEST(CiSuite, RealRunOfTheShippedSuite) {
   const auto ss = lb::collect_ci_scenarios({std::string(LB_SOURCE_DIR) + "/scenarios/ci"});
   lb::CiOptions opt;
   opt.out_dir = kDir / "ci_real";

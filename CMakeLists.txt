@@ -21,8 +21,10 @@ include(cmake/ProjectOptions.cmake)
 #   formats <- eval <- report ; all of those <- scenarios <- sweeps, replay, ci ;
 #   detectors <- bench ; everything <- apps ; sensors <- testing (tests and benchmarks only)
 lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
-# Text formats shared by every reader and writer: CSV lines, XML/HTML escaping, KITTI's types.
+# The on-disk formats (PCD, KITTI, pcap/VLP-16 packets, NMEA) and the text helpers every reader
+# and writer shares (CSV lines, XML/HTML escaping, KITTI's types).
 lb_add_library(lb_formats formats lb_core)
+target_link_libraries(lb_formats PRIVATE lb::pcl)  # PCD, in formats/src/pcl_adapter.cpp only
 lb_add_library(lb_sim sim lb_core)
 # Embree, GeographicLib and libsumo stay behind sim's own sources (ray_scene_impl.hpp, geo.cpp,
 # sumo_adapter.cpp): none of their headers is in a public one.
@@ -30,10 +32,9 @@ target_link_libraries(lb_sim PRIVATE embree lb::geographiclib lb::libsumo)
 target_compile_definitions(lb_sim PRIVATE
   LB_NETCONVERT="${NETCONVERT_EXECUTABLE}" LB_SUMO="${SUMO_EXECUTABLE}")
 lb_add_library(lb_sensors sensors lb_sim lb_formats)
-# PCL (pcl_adapter.cpp), GeographicLib (NMEA positions), Boost.Random (the range noise) and
-# the MCAP chunk codecs (mcap_compression.cpp): private to sensors' sources.
-target_link_libraries(lb_sensors PRIVATE lb::pcl lb::geographiclib Boost::headers lb::zstd
-  lb::lz4)
+# GeographicLib (the receiver's positions), Boost.Random (the range noise) and the MCAP chunk
+# codecs (mcap_compression.cpp): private to sensors' sources.
+target_link_libraries(lb_sensors PRIVATE lb::geographiclib Boost::headers lb::zstd lb::lz4)
 lb_add_library(lb_detectors detectors lb_core)
 # PCL and OpenCV only behind detectors' adapters (pcl_adapter.cpp, opencv_adapter.cpp,
 # fcnn/dnn_adapter.cpp).

@@ -1,9 +1,9 @@
 // `lidarbench lidar frame --scenario S --time T --out F.pcd|.bin`: one revolution of a scenario.
 #include <cstdio>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/scenarios/lidar_frame.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <memory>
 #include <set>
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <lb/core/error.hpp>
-#include <lb/sensors/cloud_io.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/sensors/lidar_spec.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <memory>

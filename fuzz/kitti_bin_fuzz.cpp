@@ -1,6 +1,6 @@
-// libFuzzer target: the KITTI velodyne .bin reader (`lidarbench detect X.bin`). Links lb_sensors
+// libFuzzer target: the KITTI velodyne .bin reader (`lidarbench detect X.bin`). Links lb_formats
 // only (fuzz/CMakeLists.txt).
-#include <lb/sensors/cloud_io.hpp>
+#include <lb/formats/cloud_io.hpp>
 
 #include "fuzz_util.hpp"
 

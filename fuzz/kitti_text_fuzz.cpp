@@ -6,7 +6,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = lb_fuzz::input_file(data, size, ".txt");
-  std::vector<lb::KittiLabel> labels;
+  std::vector<lb::KittiObject> labels;
   lb::KittiCalib calib;
   lb_fuzz::expect_only_lb_errors([&] { labels = lb::read_kitti_labels(path); });
   lb_fuzz::expect_only_lb_errors([&] { calib = lb::read_kitti_calib(path); });

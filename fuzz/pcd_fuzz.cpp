@@ -1,5 +1,6 @@
 // libFuzzer target: a .pcd as `lidarbench detect` reads it: the header check of
 // discover_inputs(), then PCL's reader and the conversion to a LidarFrame, rings from elevation.
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/detectors/detector.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <string>
 #include <utility>
 #include <vector>

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/sensors/cloud_io.hpp>
+#include <lb/formats/cloud_io.hpp>
 
 namespace fs = std::filesystem;
 

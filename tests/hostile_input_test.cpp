@@ -17,10 +17,10 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
+#include <lb/formats/pcap.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/scenarios/run_folder.hpp>
-#include <lb/sensors/cloud_io.hpp>
-#include <lb/sensors/pcap.hpp>
 #include <sstream>
 #include <string>
 #include <thread>

@@ -10,12 +10,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/scenarios/mcap_export.hpp>
 #include <lb/scenarios/offline_eval.hpp>
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <lb/sensors/ros2_msgs.hpp>
 #include <lb/sensors/ros2_objects.hpp>

@@ -14,11 +14,11 @@
 #include <lb/core/error.hpp>
 #include <lb/detectors/detector.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/formats/kitti_classes.hpp>
 #include <lb/scenarios/offline_eval.hpp>
 #include <lb/scenarios/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <random>
 #include <sstream>
 

@@ -7,9 +7,9 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/point_stats.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/report/report.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <limits>
 
 namespace fs = std::filesystem;

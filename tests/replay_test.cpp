@@ -10,9 +10,9 @@
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
 #include <lb/eval/results.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/scenarios/lidar_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -172,69 +172,6 @@ TEST(ReplayInputs, PcapOneFramePerRevolution) {
     EXPECT_EQ(frames[i].source_frame, i);
     EXPECT_EQ(frames[i].frame.points.size(), cap.frames[i].points.size());
     EXPECT_DOUBLE_EQ(frames[i].frame.mount.height_above_ground_m, 1.8);
-  }
-}
-
-TEST(ReplayKitti, CalibAndLabelToLidarFrame) {
-  const fs::path d = fresh_dir("kitti");
-  write_text(d / "calib.txt", calib_text({0.1, -0.2, -0.3}));
-  write_text(d / "label.txt",
-             "Car 0.00 0 -1.5 600 170 700 250 1.50 1.60 3.90 1.00 1.50 10.00 0.30\n"
-             "DontCare -1 -1 -10 500 170 520 190 -1 -1 -1 -1000 -1000 -1000 -10\n"
-             "Pedestrian 0.00 1 0.2 100 100 120 200 1.80 0.60 0.80 -2.00 1.60 8.00 0.00 0.9\n");
-  const lb::KittiCalib c = lb::read_kitti_calib(d / "calib.txt");
-  const auto labels = lb::read_kitti_labels(d / "label.txt");
-  ASSERT_EQ(labels.size(), 2u);  // DontCare dropped
-  EXPECT_EQ(labels[0].type, "Car");
-  EXPECT_EQ(labels[1].type, "Pedestrian");
-  // x_velo = R^T (x_cam - t) = (z - tz, -(x - tx), -(y - ty)) = (10.3, -0.9, -1.7) for the
-  // bottom centre; the box centre is h/2 = 0.75 higher; yaw = -0.3 - pi/2.
-  const lb::Box3 b = lb::kitti_box_velo(labels[0], c);
-  EXPECT_NEAR(b.centre.x(), 10.3, 1e-12);
-  EXPECT_NEAR(b.centre.y(), -0.9, 1e-12);
-  EXPECT_NEAR(b.centre.z(), -0.95, 1e-12);
-  EXPECT_NEAR(b.yaw_rad, -0.3 - M_PI / 2, 1e-12);
-  EXPECT_DOUBLE_EQ(b.length_m, 3.9);
-  EXPECT_DOUBLE_EQ(b.width_m, 1.6);
-  EXPECT_DOUBLE_EQ(b.height_m, 1.5);
-  const lb::Box3 p = lb::kitti_box_velo(labels[1], c);  // (8.3, 2.1, -1.8) bottom, +0.9
-  EXPECT_NEAR(p.centre.x(), 8.3, 1e-12);
-  EXPECT_NEAR(p.centre.y(), 2.1, 1e-12);
-  EXPECT_NEAR(p.centre.z(), -0.9, 1e-12);
-  EXPECT_NEAR(p.yaw_rad, -M_PI / 2, 1e-12);
-}
-
-TEST(ReplayKitti, RectificationIsUndone) {
-  const fs::path d = fresh_dir("kitti_r0");
-  // R0 maps reference (x, y, z) to rectified (z, y, -x); its inverse maps (1, 1.5, 10) to
-  // (-10, 1.5, 1), which the axes of Tr (t = 0) take to velo (1, 10, -1.5).
-  write_text(d / "calib.txt", calib_text({0, 0, 0}, "0 0 1 0 1 0 -1 0 0"));
-  write_text(d / "label.txt", "Van 0 0 0 0 0 1 1 2.00 2.00 5.00 1.00 1.50 10.00 -1.5707963\n");
-  const lb::Box3 b = lb::kitti_box_velo(lb::read_kitti_labels(d / "label.txt")[0],
-                                        lb::read_kitti_calib(d / "calib.txt"));
-  EXPECT_NEAR(b.centre.x(), 1.0, 1e-12);
-  EXPECT_NEAR(b.centre.y(), 10.0, 1e-12);
-  EXPECT_NEAR(b.centre.z(), -0.5, 1e-12);
-  EXPECT_NEAR(b.yaw_rad, 0.0, 1e-6);
-}
-
-TEST(ReplayKitti, BadFilesNameFileLineField) {
-  const fs::path d = fresh_dir("kitti_bad");
-  write_text(d / "calib.txt", "R0_rect: 1 0 0 0 1 0 0 0 1\nTr_velo_to_cam: 1 2 3\n");
-  try {
-    lb::read_kitti_calib(d / "calib.txt");
-    FAIL();
-  } catch (const lb::ConfigError& e) {
-    EXPECT_EQ(e.line(), 2);
-    EXPECT_EQ(e.field(), "Tr_velo_to_cam");
-  }
-  write_text(d / "label.txt", "Car 0 0 0 0 0 1 1 1.5 1.6 3.9 1 1.5 ten 0\n");
-  try {
-    lb::read_kitti_labels(d / "label.txt");
-    FAIL();
-  } catch (const lb::ConfigError& e) {
-    EXPECT_EQ(e.line(), 1);
-    EXPECT_NE(std::string(e.what()).find("ten"), std::string::npos);
   }
 }
 

@@ -1,5 +1,5 @@
-// VLP-16 packets and captures: round trips through the writer and reader, packet timing, the
-// real captures under LB_SHARED_DIR and malformed files.
+// VLP-16 captures (the packet format is pcap_test's): round trips through the writer and
+// reader, packet timing, the real captures under LB_SHARED_DIR and malformed files.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -170,37 +170,6 @@ TEST(Vlp16Pcap, DualPacketsComeTwiceAsOften) {
       lb::read_vlp16_pcap(write_capture(cfg, scan_frames(cfg, 1), "dualrate.pcap"));
   for (size_t i = 1; i < cap.packet_times_s.size(); ++i)
     EXPECT_NEAR((cap.packet_times_s[i] - cap.packet_times_s[i - 1]) * 1e6, 663.552, 1.0);
-}
-
-TEST(Vlp16Pcap, PacketEncodeDecodeIsExact) {
-  lb::Vlp16Packet a;
-  a.timestamp_us = 3599999999u;
-  a.mode_byte = 0x39;
-  for (int b = 0; b < 12; ++b) {
-    a.blocks[b].azimuth_cdeg = static_cast<std::uint16_t>(35988 + b);  // up to 35999, the largest
-    for (int c = 0; c < 32; ++c) {
-      a.blocks[b].distance[c] = static_cast<std::uint16_t>(b * 1000 + c * 7);
-      a.blocks[b].reflectivity[c] = static_cast<std::uint8_t>(b * 20 + c);
-    }
-  }
-  std::uint8_t bytes[lb::kVlp16PayloadBytes];
-  lb::encode_vlp16(a, bytes);
-  EXPECT_EQ(bytes[0], 0xFF);
-  EXPECT_EQ(bytes[1], 0xEE);
-  EXPECT_EQ(bytes[1205], 0x22);
-  lb::Vlp16Packet b;
-  ASSERT_TRUE(lb::decode_vlp16(bytes, sizeof bytes, b));
-  EXPECT_EQ(b.timestamp_us, a.timestamp_us);
-  EXPECT_EQ(b.mode_byte, 0x39);
-  for (int k = 0; k < 12; ++k) {
-    EXPECT_EQ(b.blocks[k].azimuth_cdeg, a.blocks[k].azimuth_cdeg);
-    EXPECT_EQ(b.blocks[k].distance, a.blocks[k].distance);
-    EXPECT_EQ(b.blocks[k].reflectivity, a.blocks[k].reflectivity);
-  }
-  bytes[100] = 0xDD;  // block 1's flag
-  std::string why;
-  EXPECT_FALSE(lb::decode_vlp16(bytes, sizeof bytes, b, &why));
-  EXPECT_NE(why.find("block 1"), std::string::npos);
 }
 
 TEST(Vlp16Pcap, RealMrptCaptureDecodes) {

@@ -3,8 +3,8 @@
 #include <cctype>
 #include <cmath>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/vlp16_pcap.hpp>
 #include <limits>
 

@@ -5,10 +5,10 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/detectors/fcnn_features.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/scenarios/dataset.hpp>
 #include <lb/scenarios/progress.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>

@@ -1,6 +1,6 @@
-// KITTI text files, NumPy .npy bytes and the Apollo BEV targets of the dataset (docs/dataset.md).
+// The dataset's KITTI text (in formats' kitti.hpp layouts), NumPy .npy bytes and the Apollo BEV
+// targets (docs/dataset.md).
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <lb/detectors/fcnn_features.hpp>
 #include <lb/formats/kitti_classes.hpp>
@@ -9,23 +9,6 @@
 
 namespace lb {
 namespace {
-
-void append_matrix(std::string& out, const char* key, const Eigen::MatrixXd& m) {
-  out += key;  // with its ':' where the format has one
-  char buf[32];
-  for (int r = 0; r < m.rows(); ++r)
-    for (int c = 0; c < m.cols(); ++c) {
-      std::snprintf(buf, sizeof buf, " %.12e", m(r, c));
-      out += buf;
-    }
-  out += '\n';
-}
-
-double wrap_pi(double a) {
-  while (a > M_PI) a -= 2.0 * M_PI;
-  while (a <= -M_PI) a += 2.0 * M_PI;
-  return a;
-}
 
 std::string npy_header(const char* descr, const std::vector<int>& shape, std::size_t n) {
   std::size_t count = 1;
@@ -72,7 +55,7 @@ Pose T_cam_velo_dataset() {
 
 namespace {
 
-// The object benchmark's keys, or the tracking benchmark's (no colon after the last three).
+// The object benchmark's keys, or the tracking benchmark's.
 std::string calib_text(const SensorMount& mount, bool tracking) {
   Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
   P(0, 0) = kCameraFocalPx;
@@ -80,15 +63,11 @@ std::string calib_text(const SensorMount& mount, bool tracking) {
   P(1, 1) = kCameraFocalPx;
   P(1, 2) = kCameraCyPx;
   P(2, 2) = 1.0;
-  std::string out;
-  for (const char* key : {"P0:", "P1:", "P2:", "P3:"}) append_matrix(out, key, P);
-  append_matrix(out, tracking ? "R_rect" : "R0_rect:", Eigen::Matrix3d::Identity());
-  append_matrix(out, tracking ? "Tr_velo_cam" : "Tr_velo_to_cam:",
-                T_cam_velo_dataset().matrix().topRows<3>());
+  KittiCalib calib;
+  calib.T_cam_velo = T_cam_velo_dataset();
   // IMU = the vehicle frame (footprint centre on the ground), so Tr_imu_to_velo = T_sensor_vehicle.
-  append_matrix(out, tracking ? "Tr_imu_velo" : "Tr_imu_to_velo:",
-                mount.T_vehicle_sensor.inverse().matrix().topRows<3>());
-  return out;
+  return format_kitti_calib(P, calib, mount.T_vehicle_sensor.inverse(),
+                            tracking ? KittiBenchmark::kTracking : KittiBenchmark::kObject);
 }
 
 }  // namespace
@@ -122,48 +101,8 @@ std::vector<KittiObject> kitti_objects(const FrameGroundTruth& gt,
     } else {
       o.truncated = 1.0;  // wholly outside the image; occlusion unknown (3), bbox 0 0 0 0
     }
-    const Box3& b = a.box_sensor;
-    // KITTI's location is the bottom-face centre in the camera frame; rotation_y about the
-    // camera's y (down) axis: ry = -yaw - pi/2; alpha = ry - atan2(x_cam, z_cam).
-    o.location_m = T_cv * (b.centre - Eigen::Vector3d(0, 0, b.height_m / 2));
-    o.rotation_y_rad = wrap_pi(-b.yaw_rad - M_PI / 2);
-    o.alpha_rad = wrap_pi(o.rotation_y_rad - std::atan2(o.location_m.x(), o.location_m.z()));
-    o.h_m = b.height_m, o.w_m = b.width_m, o.l_m = b.length_m;
+    set_kitti_box(a.box_sensor, T_cv, o);
     out.push_back(o);
-  }
-  return out;
-}
-
-std::string kitti_label_text(const std::vector<KittiObject>& objects) {
-  std::string out;
-  for (const KittiObject& o : objects) {
-    char line[320];
-    std::snprintf(line, sizeof line,
-                  "%s %.2f %d %.4f %.2f %.2f %.2f %.2f %.4f %.4f %.4f %.4f %.4f %.4f %.4f\n",
-                  o.type.c_str(), o.truncated, o.occluded, o.alpha_rad, o.bbox[0], o.bbox[1],
-                  o.bbox[2], o.bbox[3], o.h_m, o.w_m, o.l_m, o.location_m.x(), o.location_m.y(),
-                  o.location_m.z(), o.rotation_y_rad);
-    out += line;
-  }
-  return out;
-}
-
-int kitti_tracking_truncation(double truncated) {
-  return truncated <= 0.0 ? 0 : truncated >= 1.0 ? 2 : 1;
-}
-
-std::string kitti_tracking_label_text(std::uint64_t frame,
-                                      const std::vector<KittiObject>& objects) {
-  std::string out;
-  for (const KittiObject& o : objects) {
-    char line[352];
-    std::snprintf(line, sizeof line,
-                  "%llu %u %s %d %d %.4f %.2f %.2f %.2f %.2f %.4f %.4f %.4f %.4f %.4f %.4f %.4f\n",
-                  static_cast<unsigned long long>(frame), o.actor_id, o.type.c_str(),
-                  kitti_tracking_truncation(o.truncated), o.occluded, o.alpha_rad, o.bbox[0],
-                  o.bbox[1], o.bbox[2], o.bbox[3], o.h_m, o.w_m, o.l_m, o.location_m.x(),
-                  o.location_m.y(), o.location_m.z(), o.rotation_y_rad);
-    out += line;
   }
   return out;
 }

@@ -5,7 +5,7 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/eval/ground_truth.hpp>
-#include <lb/sensors/cloud_io.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/sim/ray_scene.hpp>
 
 namespace lb {

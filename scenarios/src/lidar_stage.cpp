@@ -5,8 +5,8 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/pose.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/scenarios/phases.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>
 

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/scenarios/mcap_export.hpp>
 #include <lb/scenarios/progress.hpp>
-#include <lb/sensors/cloud_io.hpp>
 
 #include "mcap_export_inputs.hpp"
 

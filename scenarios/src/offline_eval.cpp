@@ -8,10 +8,10 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/report/report.hpp>
 #include <lb/scenarios/offline_eval.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/track_roi.hpp>
 #include <lb/sim/world.hpp>
 #include <optional>

@@ -6,6 +6,30 @@
 
 namespace lb {
 
+std::uint8_t vlp16_mode_byte(ReturnMode m) {
+  switch (m) {
+    case ReturnMode::kLast:
+      return kVlp16ModeLast;
+    case ReturnMode::kDual:
+      return kVlp16ModeDual;
+    default:
+      return kVlp16ModeStrongest;
+  }
+}
+
+std::optional<ReturnMode> vlp16_mode_from_byte(std::uint8_t b) {
+  switch (b) {
+    case kVlp16ModeStrongest:
+      return ReturnMode::kStrongest;
+    case kVlp16ModeLast:
+      return ReturnMode::kLast;
+    case kVlp16ModeDual:
+      return ReturnMode::kDual;
+    default:
+      return std::nullopt;
+  }
+}
+
 // One firing sequence as the packet carries it: [0] strongest (or only), [1] last return.
 struct Vlp16PcapWriter::Sequence {
   double t_s = 0.0;  // simulation time of the sequence's first firing [s]

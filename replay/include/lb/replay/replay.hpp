@@ -1,13 +1,14 @@
 #pragma once
 // Replay of recorded point clouds through a detector (`lidarbench detect`, docs/replay.md):
 // input discovery (.pcap, .pcd, KITTI .bin, folders of them), intensity normalisation, sensor
-// mounting and ring layout, KITTI label_2 / calib parsing, the detections.jsonl writer and
+// mounting and ring layout, KITTI labels as ground truth, the detections.jsonl writer and
 // scoring of labelled frames with the evaluation library.
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <lb/core/types.hpp>
 #include <lb/detectors/detector.hpp>
 #include <lb/eval/metrics.hpp>
+#include <lb/formats/kitti.hpp>
 #include <lb/sensors/lidar_spec.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -30,11 +31,6 @@ struct ReplayInput {
 // no inputs at all, a .bin whose size is not a multiple of 16 bytes or a .pcd with a bad
 // header (checked here, cheaply, so a bad run stops before anything is written).
 std::vector<ReplayInput> discover_inputs(const std::vector<std::string>& paths);
-
-// ConfigError (file, line, field) for a PCD header that is not v0.7-shaped: unknown keys,
-// FIELDS/SIZE/TYPE/COUNT of different lengths, WIDTH/HEIGHT/POINTS not whole numbers, no DATA.
-// discover_inputs() runs it on every .pcd (PCL's reader crashes on some bad headers).
-void check_pcd_header(const std::filesystem::path& file);
 
 // Intensity of KITTI .bin files: read_kitti_bin() scales the stored float by 255. The stored
 // values are taken as 0..1 when their maximum is <= 1.0 (so the scaled maximum <= 255), else as
@@ -72,28 +68,6 @@ std::vector<ReplayFrame> read_replay_input(const ReplayInput& in, const ReplaySe
 // (topic "") the bag has no or several PointCloud2 topics; naming the message for a bad one.
 std::vector<ReplayFrame> read_mcap_clouds(const ReplayInput& in);
 
-// KITTI object benchmark calibration (calib/NNNNNN.txt).
-struct KittiCalib {
-  Eigen::Isometry3d T_cam_velo = Eigen::Isometry3d::Identity();  // Tr_velo_to_cam
-  Eigen::Matrix3d R0_rect = Eigen::Matrix3d::Identity();         // rectifying rotation
-};
-KittiCalib read_kitti_calib(const std::filesystem::path& file);
-
-// One line of a KITTI label_2 file, as given (camera frame: x right, y down, z forward).
-struct KittiLabel {
-  std::string type;  // Car, Van, Truck, Pedestrian, Person_sitting, Cyclist, Tram, Misc
-  double h_m = 0, w_m = 0, l_m = 0;
-  Eigen::Vector3d location_cam = Eigen::Vector3d::Zero();  // bottom centre, rectified cam [m]
-  double rotation_y_rad = 0;                               // about cam y
-  int line = 0;                                            // 1-based, for error messages
-};
-// DontCare lines are dropped. ConfigError naming the file, line and field for a bad line.
-std::vector<KittiLabel> read_kitti_labels(const std::filesystem::path& file);
-
-// The label's box in the LiDAR frame: x_velo = inv(Tr) * inv(R0) * x_cam; centre z = bottom +
-// h/2; yaw_velo = -rotation_y - pi/2.
-Box3 kitti_box_velo(const KittiLabel& label, const KittiCalib& calib);
-
 // One obstacle per line: {"frame", "source", "source_frame", "id", "centre", "size", "yaw",
 // "class", "confidence", "points"}.
 nlohmann::json obstacle_json(std::uint64_t frame, const ReplayFrame& rf, const Obstacle& o);
@@ -120,7 +94,7 @@ class RangeErrorAccumulator {
 bool in_camera_fov(const Eigen::Vector3d& p_velo, const KittiCalib& calib, double fov_deg);
 
 // Ground truth of one labelled frame; n_points = points inside each box.
-std::vector<eval::GtObject> replay_ground_truth(const std::vector<KittiLabel>& labels,
+std::vector<eval::GtObject> replay_ground_truth(const std::vector<KittiObject>& labels,
                                                 const KittiCalib& calib, const LidarFrame& frame);
 
 struct ReplayOptions {

@@ -4,12 +4,14 @@
 // KITTI object layout that OpenPCDet's and mmdetection3d's converters read (training/{velodyne,
 // label_2, calib, image_2}, testing/, ImageSets/{train,val,test}.txt) plus the Apollo training
 // targets on the BEV grid (.npy) and per-point labels. Deterministic by seed: same config, same
-// bytes. The KITTI writers also serve a scenario run's tracking sequence (outputs.kitti_tracking).
+// bytes. The KITTI writers also serve a scenario run's tracking sequence (outputs.kitti_tracking);
+// the KITTI files' formats are formats' kitti.hpp.
 #include <cstdint>
 #include <filesystem>
 #include <lb/core/types.hpp>
 #include <lb/detectors/fcnn_config.hpp>
 #include <lb/eval/ground_truth.hpp>
+#include <lb/formats/kitti.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
 #include <lb/sim/track.hpp>
 #include <optional>
@@ -117,7 +119,7 @@ struct DatasetSummary {
 DatasetSummary generate_dataset(const DatasetConfig& config, const std::filesystem::path& out_dir,
                                 bool progress = true);
 
-// --- Writers (dataset_files.cpp) ---
+// --- Writers (dataset_files.cpp; the file formats in lb/formats/kitti.hpp) ---
 
 // The KITTI camera of the dataset: at the sensor origin, looking along sensor +x
 // (x_cam = -y, y_cam = -z, z_cam = x); R0_rect = I.
@@ -127,19 +129,6 @@ Pose T_cam_velo_dataset();
 // (IMU = the vehicle frame: T_sensor_vehicle of the mount).
 std::string kitti_calib_text(const SensorMount& mount);
 
-// One label_2 object (KITTI devkit readme): camera frame x right, y down, z forward.
-struct KittiObject {
-  std::string type;                  // Car, Van, Truck, Cyclist, Pedestrian
-  std::uint32_t actor_id = 0;        // the track id of the tracking layout
-  double truncated = 0.0;            // fraction of the projected box outside the image [0..1]
-  int occluded = 3;                  // 0 fully visible, 1 partly, 2 largely occluded, 3 unknown
-  double alpha_rad = 0.0;            // observation angle [rad]
-  double bbox[4] = {0, 0, 0, 0};     // left, top, right, bottom, clipped to the image [px]
-  double h_m = 0, w_m = 0, l_m = 0;  // box height, width, length [m]
-  Eigen::Vector3d location_m = Eigen::Vector3d::Zero();  // bottom-face centre, camera [m]
-  double rotation_y_rad = 0.0;                           // about the camera's y axis [rad]
-};
-
 // The labelled objects of a frame: actors with at least one point and, unless
 // camera.labels_outside_camera, inside the image. visible_fraction: per gt.actors entry, the
 // fraction of its camera rays that reach it (camera_visibility; < 0 or missing: unknown).
@@ -147,16 +136,9 @@ std::vector<KittiObject> kitti_objects(const FrameGroundTruth& gt,
                                        const std::vector<SceneActor>& actors,
                                        const std::vector<double>& visible_fraction,
                                        const DatasetCameraConfig& camera);
-// label_2 lines ("%.2f" truncation and bbox as KITTI writes them).
-std::string kitti_label_text(const std::vector<KittiObject>& objects);
 
 // --- The KITTI tracking layout (docs/dataset.md, "Tracking sequences") ---
 
-// The tracking benchmark's integer truncation: 0 wholly in the image, 1 partly, 2 wholly out.
-int kitti_tracking_truncation(double truncated);
-// label_02 lines of one frame: frame, track id (= actor id), then the object's fields with the
-// integer truncation.
-std::string kitti_tracking_label_text(std::uint64_t frame, const std::vector<KittiObject>& objects);
 // calib/SSSS.txt: the same matrices under the tracking benchmark's keys (R_rect, Tr_velo_cam,
 // Tr_imu_velo, without a colon).
 std::string kitti_tracking_calib_text(const SensorMount& mount);

@@ -3,8 +3,8 @@
 // (gnss.nmea). Both appear on disk only on commit() (lb::AtomicOfstream).
 #include <filesystem>
 #include <lb/core/atomic_file.hpp>
+#include <lb/formats/nmea.hpp>
 #include <lb/sensors/gnss.hpp>
-#include <lb/sensors/nmea.hpp>
 #include <memory>
 #include <string>
 

@@ -4,14 +4,20 @@
 #include <cstdint>
 #include <filesystem>
 #include <lb/core/types.hpp>
+#include <lb/formats/pcap.hpp>
+#include <lb/formats/vlp16_packet.hpp>
 #include <lb/sensors/lidar_scanner.hpp>
-#include <lb/sensors/pcap.hpp>
-#include <lb/sensors/vlp16_packet.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace lb {
+
+// The packets' return-mode byte of the scanner's ReturnMode (0x37 strongest, 0x38 last, 0x39
+// dual), here and not in formats/: ReturnMode is the sensor model's.
+std::uint8_t vlp16_mode_byte(ReturnMode m);
+std::optional<ReturnMode> vlp16_mode_from_byte(std::uint8_t b);
 
 // Writes frames of a Velodyne-packet model (VLP-16; 32-laser models one sequence per block) as
 // UDP data packets to port 2368: 12 blocks of 2 sequences (single return, one packet every

@@ -5,8 +5,6 @@
 // factory bytes (return mode 0x37/0x38/0x39, product id 0x22 = VLP-16).
 #include <array>
 #include <cstdint>
-#include <lb/sensors/lidar_spec.hpp>
-#include <optional>
 #include <string>
 
 namespace lb {
@@ -20,9 +18,11 @@ constexpr int kVlp16Channels = 32;
 constexpr double kVlp16DistanceUnitM = 0.002;
 constexpr std::uint8_t kVlp16ProductId = 0x22;
 
-// Factory byte 1204: 0x37 strongest, 0x38 last, 0x39 dual.
-std::uint8_t vlp16_mode_byte(ReturnMode m);
-std::optional<ReturnMode> vlp16_mode_from_byte(std::uint8_t b);
+// Factory byte 1204, the return mode. Their meaning for the scanner's ReturnMode is sensors'
+// (vlp16_pcap.hpp): the packet format does not depend on the LiDAR model.
+constexpr std::uint8_t kVlp16ModeStrongest = 0x37;
+constexpr std::uint8_t kVlp16ModeLast = 0x38;
+constexpr std::uint8_t kVlp16ModeDual = 0x39;
 
 struct Vlp16Block {
   std::uint16_t azimuth_cdeg = 0;               // of the block's first firing [0.01 deg]
@@ -33,7 +33,7 @@ struct Vlp16Block {
 struct Vlp16Packet {
   std::array<Vlp16Block, 12> blocks{};
   std::uint32_t timestamp_us = 0;  // of the first firing of block 0, microseconds past the hour
-  std::uint8_t mode_byte = 0x37;
+  std::uint8_t mode_byte = kVlp16ModeStrongest;
   std::uint8_t product_id = kVlp16ProductId;
 };
 

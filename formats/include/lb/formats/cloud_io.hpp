@@ -22,6 +22,11 @@ void write_pcd(const LidarFrame& frame, const std::filesystem::path& path,
                const PcdFields& fields = {});
 // Reads any PCD with x y z; intensity, ring, time, actor_id, material are optional (0 if absent).
 LidarFrame read_pcd(const std::filesystem::path& path);
+// ConfigError (file, line, field) for a PCD header that is not v0.7-shaped: unknown keys,
+// FIELDS/SIZE/TYPE/COUNT of different lengths, WIDTH/HEIGHT/POINTS not whole numbers, no DATA.
+// Run it before read_pcd on a file from outside (PCL's reader crashes on some bad headers);
+// `lidarbench detect` runs it on every .pcd input.
+void check_pcd_header(const std::filesystem::path& file);
 
 // KITTI velodyne format: 16 bytes per point, x y z [m] and intensity scaled to 0..1 (/255).
 void write_kitti_bin(const LidarFrame& frame, const std::filesystem::path& path);

@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/replay/replay.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace lb {
 

@@ -1,4 +1,5 @@
-// The one file of sensors/ where PCL types appear: LidarFrame <-> PCD.
+// The one file of lidarbench's formats where PCL types appear: LidarFrame <-> PCD. (detectors/
+// has its own adapter for PCL's algorithms.)
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
@@ -7,7 +8,7 @@
 #include <cstring>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
-#include <lb/sensors/cloud_io.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <limits>
 #include <vector>
 

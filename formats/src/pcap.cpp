@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <lb/core/error.hpp>
-#include <lb/sensors/pcap.hpp>
+#include <lb/formats/pcap.hpp>
 
 namespace lb {
 namespace {

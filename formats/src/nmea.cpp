@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <lb/formats/csv.hpp>
-#include <lb/sensors/nmea.hpp>
+#include <lb/formats/nmea.hpp>
 #include <vector>
 
 namespace lb {

@@ -1,4 +1,4 @@
-#include <lb/sensors/vlp16_packet.hpp>
+#include <lb/formats/vlp16_packet.hpp>
 
 namespace lb {
 namespace {
@@ -10,30 +10,6 @@ constexpr std::size_t kNmeaBytes = 128;
 std::uint16_t le16(const std::uint8_t* p) { return std::uint16_t(p[0] | p[1] << 8); }
 
 }  // namespace
-
-std::uint8_t vlp16_mode_byte(ReturnMode m) {
-  switch (m) {
-    case ReturnMode::kLast:
-      return 0x38;
-    case ReturnMode::kDual:
-      return 0x39;
-    default:
-      return 0x37;
-  }
-}
-
-std::optional<ReturnMode> vlp16_mode_from_byte(std::uint8_t b) {
-  switch (b) {
-    case 0x37:
-      return ReturnMode::kStrongest;
-    case 0x38:
-      return ReturnMode::kLast;
-    case 0x39:
-      return ReturnMode::kDual;
-    default:
-      return std::nullopt;
-  }
-}
 
 void encode_vlp16(const Vlp16Packet& packet, std::uint8_t* out) {
   for (int b = 0; b < kVlp16Blocks; ++b) {

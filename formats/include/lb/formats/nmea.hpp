@@ -1,5 +1,7 @@
 #pragma once
 // NMEA 0183 GGA sentences (fix data): formatting with the XOR checksum and parsing back.
+// The sentence format only, on WGS84 degrees: the geodesy (GeographicLib, behind sim/geo.hpp) and
+// the receiver that makes the fixes stay in sim/ and sensors/ (gnss_io.hpp fills GgaFields).
 // Layout: $GPGGA,hhmmss.ss,ddmm.mmmmmmm,N,dddmm.mmmmmmm,E,q,ss,h.h,a.aaa,M,g.gg,M,age,stn*CS
 #include <optional>
 #include <string>

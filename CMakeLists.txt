@@ -32,8 +32,8 @@ target_link_libraries(lb_sim PRIVATE embree lb::geographiclib lb::libsumo)
 target_compile_definitions(lb_sim PRIVATE
   LB_NETCONVERT="${NETCONVERT_EXECUTABLE}" LB_SUMO="${SUMO_EXECUTABLE}")
 lb_add_library(lb_sensors sensors lb_sim lb_formats)
-# GeographicLib (the receiver's positions), Boost.Random (the range noise) and the MCAP chunk
-# codecs (mcap_compression.cpp): private to sensors' sources.
+# Boost.Random (the range noise), the MCAP chunk codecs (mcap_compression.cpp) and GeographicLib
+# (the receiver's geodesy, through sim/geo.hpp): private to sensors' sources.
 target_link_libraries(lb_sensors PRIVATE lb::geographiclib Boost::headers lb::zstd lb::lz4)
 lb_add_library(lb_detectors detectors lb_core)
 # PCL and OpenCV only behind detectors' adapters (pcl_adapter.cpp, opencv_adapter.cpp,

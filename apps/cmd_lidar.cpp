@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <lb/core/error.hpp>
 #include <lb/runner/lidar_frame.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <memory>
 #include <set>
 

@@ -11,11 +11,11 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/offline_eval/offline_eval.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/runner/mcap_export.hpp>
 #include <lb/runner/runner.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sensors/mcap.hpp>
 #include <lb/sensors/ros2_msgs.hpp>
 #include <lb/sensors/ros2_objects.hpp>

@@ -7,8 +7,10 @@
 #include <lb/core/progress.hpp>
 #include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_features.hpp>
+#include <lb/formats/cloud_io.hpp>
+#include <lb/dataset/dataset.hpp>
+#include <lb/core/progress.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>
 #include <lb/sim/world.hpp>

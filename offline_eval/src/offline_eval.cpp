@@ -9,9 +9,9 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/offline_eval/offline_eval.hpp>
+#include <lb/formats/cloud_io.hpp>
 #include <lb/report/report.hpp>
 #include <lb/scenarios/track_yaml.hpp>
-#include <lb/sensors/cloud_io.hpp>
 #include <lb/sim/track_roi.hpp>
 #include <lb/sim/world.hpp>
 #include <optional>

@@ -7,7 +7,7 @@
 #include <lb/core/error.hpp>
 #include <lb/core/progress.hpp>
 #include <lb/runner/mcap_export.hpp>
-#include <lb/sensors/cloud_io.hpp>
+#include <lb/formats/cloud_io.hpp>
 
 #include "mcap_export_inputs.hpp"
 

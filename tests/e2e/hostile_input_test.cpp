@@ -17,10 +17,12 @@
 #include <filesystem>
 #include <fstream>
 #include <lb/core/error.hpp>
+#include <lb/formats/cloud_io.hpp>
+#include <lb/formats/pcap.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/runner/run_folder.hpp>
-#include <lb/sensors/cloud_io.hpp>
-#include <lb/sensors/pcap.hpp>
+#include <lb/formats/cloud_io.hpp>
+#include <lb/formats/pcap.hpp>
 #include <sstream>
 #include <string>
 #include <thread>

@@ -47,13 +47,18 @@ lb_add_library(lb_eval eval lb_core lb_formats)
 target_link_libraries(lb_eval PRIVATE Boost::headers)  # Boost.Graph's matching (tracking.cpp)
 # The run's report: HTML pages, gnuplot figures, the compare page (report/), on eval's results.
 lb_add_library(lb_report report lb_eval lb_formats)
-lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval lb_report yaml-cpp)
+lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval lb_report)
+# yaml-cpp only behind scenarios' adapter (yaml_fields.cpp): the loaders' headers name lb::Fields
+# and lb::YamlNode, never a YAML:: type.
+target_link_libraries(lb_scenarios PRIVATE yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(lb_scenarios PRIVATE Threads::Threads)  # the detector lanes
 target_link_libraries(lb_scenarios PRIVATE lb::opencv)  # camera images (dataset_camera.cpp)
 # The workflows on top of the runner, each its own library: sweeps (study files, points as child
 # processes, the table and figures), replay of recordings (`detect`), and the scenario CI suite.
 lb_add_library(lb_sweeps sweeps lb_scenarios lb_report)
+# Sweeps patch a scenario's YAML tree (sweeps/src/sweep_patch.cpp): yaml-cpp of their own, private.
+target_link_libraries(lb_sweeps PRIVATE yaml-cpp)
 lb_add_library(lb_replay replay lb_scenarios)
 lb_add_library(lb_ci ci lb_scenarios)
 # The bench report (`lidarbench bench`): figures from the benchmarks' JSON against their targets

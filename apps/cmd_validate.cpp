@@ -37,8 +37,7 @@ void validate_path(const std::string& path) {
     std::printf("%s: valid suite (%zu scenarios)\n", path.c_str(), members.size());
     return;
   }
-  const YAML::Node root = load_yaml_file(path);
-  if (root.IsMap() && root["base"]) {
+  if (load_yaml_file(path).get("base")) {
     const Study s = load_study_file(path);  // validates every point's scenario
     std::printf("%s: valid study '%s' (%zu points)\n", path.c_str(), s.name.c_str(),
                 s.point_count());

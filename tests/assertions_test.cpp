@@ -130,11 +130,13 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-// `yaml` is the list (the value of a scenario's `assertions` key).
+// `yaml` is the list (the value of a scenario's `assertions` key), indented under the key on
+// line 1: its first line is line 2 of s.yaml.
 std::vector<lb::Assertion> parse(const std::string& yaml) {
-  YAML::Node scenario(YAML::NodeType::Map);
-  scenario["assertions"] = YAML::Load(yaml);
-  return lb::read_assertions(lb::Fields(scenario, "s.yaml"));
+  std::string text = "assertions:\n";
+  std::istringstream lines(yaml);
+  for (std::string line; std::getline(lines, line);) text += "  " + line + "\n";
+  return lb::read_assertions(lb::Fields(lb::load_yaml_text(text, "s.yaml"), "s.yaml"));
 }
 
 std::string parse_error(const std::string& yaml) {
@@ -175,38 +177,39 @@ TEST(AssertionParse, ReadsEntriesWithDefaultsAndLines) {
   EXPECT_EQ(as[1].gt, "exact");  // the default
   EXPECT_EQ(*as[1].max_abs, 0.5);
   EXPECT_EQ(as[2].gt, "rtk");
-  EXPECT_EQ(as[1].line, 2);
+  EXPECT_EQ(as[1].line, 3);
   EXPECT_EQ(as[2].file, "s.yaml");
   EXPECT_EQ(lb::bounds_text(as[2]), ">= 0.1, <= 0.8");
   EXPECT_EQ(lb::assertion_label(as[1]), "fcnn/exact x_loc.mean_offset_m |x| <= 0.5");
 }
 
 TEST(AssertionParse, AbsentOrNullListIsEmpty) {
-  EXPECT_TRUE(lb::read_assertions(lb::Fields(YAML::Node(YAML::NodeType::Map), "s.yaml")).empty());
+  EXPECT_TRUE(
+      lb::read_assertions(lb::Fields(lb::load_yaml_text("{}", "s.yaml"), "s.yaml")).empty());
   EXPECT_TRUE(parse("~").empty());
 }
 
 TEST(AssertionParse, ErrorsNameFileLineAndField) {
   EXPECT_EQ(
       parse_error("- {detector: g, metric: recall, min: 0.5}\n- {detector: g, metric: recall}\n"),
-      "s.yaml:2: field 'assertions[1]': needs at least one of min, max, max_abs");
+      "s.yaml:3: field 'assertions[1]': needs at least one of min, max, max_abs");
   EXPECT_EQ(parse_error("- {detector: g, metric: recall, min: high}"),
-            "s.yaml:1: field 'assertions[0].min': wrong type");
+            "s.yaml:2: field 'assertions[0].min': wrong type");
   EXPECT_EQ(parse_error("- {detector: g, metric: recall, gt: gps, min: 0}"),
-            "s.yaml:1: field 'assertions[0].gt': must be exact or rtk");
+            "s.yaml:2: field 'assertions[0].gt': must be exact or rtk");
   EXPECT_EQ(
       parse_error("- {detector: g, metric: recall, minimum: 0}"),
-      "s.yaml:1: field 'assertions[0].minimum': unknown key (known: detector, gt, max, max_abs, "
+      "s.yaml:2: field 'assertions[0].minimum': unknown key (known: detector, gt, max, max_abs, "
       "metric, min)");
   EXPECT_EQ(parse_error("- {metric: recall, min: 0}"),
-            "s.yaml:1: field 'assertions[0].detector': missing");
+            "s.yaml:2: field 'assertions[0].detector': missing");
   EXPECT_EQ(parse_error("- {detector: g, metric: recall, min: 2, max: 1}"),
-            "s.yaml:1: field 'assertions[0].max': must not be below min");
+            "s.yaml:2: field 'assertions[0].max': must not be below min");
   EXPECT_EQ(parse_error("- {detector: g, metric: x..y, min: 0}"),
-            "s.yaml:1: field 'assertions[0].metric': expected a dotted path such as "
+            "s.yaml:2: field 'assertions[0].metric': expected a dotted path such as "
             "availability_by_phase.following");
-  EXPECT_EQ(parse_error("{detector: g}"), "s.yaml:1: field 'assertions': expected a list");
-  EXPECT_EQ(parse_error("- recall"), "s.yaml:1: field 'assertions[0]': expected a mapping");
+  EXPECT_EQ(parse_error("{detector: g}"), "s.yaml:2: field 'assertions': expected a list");
+  EXPECT_EQ(parse_error("- recall"), "s.yaml:2: field 'assertions[0]': expected a mapping");
 }
 
 TEST(AssertionParse, DetectorsMustBeInTheScenario) {
@@ -219,7 +222,7 @@ TEST(AssertionParse, DetectorsMustBeInTheScenario) {
     ADD_FAILURE() << "no error";
   } catch (const lb::ConfigError& e) {
     EXPECT_STREQ(e.what(),
-                 "s.yaml:2: field 'assertions[1].detector': no detector 'fcnn' in this "
+                 "s.yaml:3: field 'assertions[1].detector': no detector 'fcnn' in this "
                  "scenario (detectors: geometric)");
   }
 }
@@ -243,28 +246,28 @@ TEST(AssertionParse, MetricPathsAreCheckedAgainstTheSchema) {
         "roi.pr.centre_1m.ap", "static_detections.barrier", "roi.static_detections.total"})
     EXPECT_EQ(metric_error(ok), "") << ok;
   EXPECT_EQ(metric_error("availabilty"),
-            "s.yaml:1: field 'assertions[0].metric': no metric 'availabilty': no 'availabilty' "
+            "s.yaml:2: field 'assertions[0].metric': no metric 'availabilty': no 'availabilty' "
             "(valid: availability, availability_by_phase, availability_centre_1m, by_phase, "
             "by_range, centred_1m, detected, "
             "false_positives, frame_ms, frames, hits, id_switches, length, misses, pr, "
             "precision, recall, roi, stage_ms, static_detections, tracking, width, x_loc, "
             "y_loc, yaw_error)");
   EXPECT_EQ(metric_error("x_loc.median"),
-            "s.yaml:1: field 'assertions[0].metric': no metric 'x_loc.median': no 'median' "
+            "s.yaml:2: field 'assertions[0].metric': no metric 'x_loc.median': no 'median' "
             "under 'x_loc' (valid: mean_offset_m, n, rms_m, std_m)");
   EXPECT_EQ(metric_error("x_loc"),
-            "s.yaml:1: field 'assertions[0].metric': no metric 'x_loc': 'x_loc' is a group, not "
+            "s.yaml:2: field 'assertions[0].metric': no metric 'x_loc': 'x_loc' is a group, not "
             "a number (valid: mean_offset_m, n, rms_m, std_m)");
   EXPECT_EQ(metric_error("by_range.4.n"),
-            "s.yaml:1: field 'assertions[0].metric': no metric 'by_range.4.n': no element '4' "
+            "s.yaml:2: field 'assertions[0].metric': no metric 'by_range.4.n': no element '4' "
             "under 'by_range' (valid: 0 to 3)");
   EXPECT_EQ(metric_error("availability_by_phase.folowing"),
-            "s.yaml:1: field 'assertions[0].metric': no metric "
+            "s.yaml:2: field 'assertions[0].metric': no metric "
             "'availability_by_phase.folowing': no 'folowing' under 'availability_by_phase' "
             "(valid: following, leading, none, offset_following, offset_leading, overtaking, "
             "side_by_side)");
   EXPECT_EQ(metric_error("recall.x"),
-            "s.yaml:1: field 'assertions[0].metric': no metric 'recall.x': 'recall' is a "
+            "s.yaml:2: field 'assertions[0].metric': no metric 'recall.x': 'recall' is a "
             "number, it has no 'x'");
   EXPECT_NE(metric_error("stage_ms.cluster"), "");  // a stage is a group of statistics
 }

@@ -286,9 +286,8 @@ TEST(GnssWriters, CsvAndNmeaAppearOnCommit) {
 }
 
 lb::Fields yaml_block(const std::string& text) {
-  static YAML::Node root;  // Fields keeps a handle into the document
-  root = YAML::Load(text);
-  return lb::Fields(root, "scenario.yaml", "vehicles.van.gnss");
+  return lb::Fields(lb::load_yaml_text(text, "scenario.yaml"), "scenario.yaml",
+                    "vehicles.van.gnss");
 }
 
 TEST(GnssYaml, ReadsKeysOverDefaults) {

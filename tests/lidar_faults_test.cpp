@@ -184,9 +184,10 @@ TEST(LidarFaults, RandomGainsAreSeededPerUnitAndHaveTheirSigma) {
 }
 
 TEST(LidarFaults, ScenarioBlockReadsEveryKeyAndADeadRingAsOneNumber) {
-  const YAML::Node n = YAML::Load(
+  const lb::YamlNode n = lb::load_yaml_text(
       "faults: {dead_rings: 4, blocked_sector: {from_deg: 170, to_deg: 190}, "
-      "window_transmission: 0.9, gain_sigma: 0.05}");
+      "window_transmission: 0.9, gain_sigma: 0.05}",
+      "l.yaml");
   lb::LidarConfig cfg;
   lb::read_lidar_config(lb::Fields(n, "l.yaml", "sensors.lidar"), cfg);
   EXPECT_EQ(cfg.faults.dead_rings, std::vector<int>{4});

@@ -235,9 +235,9 @@ TEST(LidarModels, Vlp16FileMatchesTheBuiltInTable) {
 }
 
 lb::LidarConfig config_from(const std::string& yaml) {
-  const YAML::Node root = YAML::Load(yaml);
   lb::LidarConfig c;
-  lb::read_lidar_config(lb::Fields(root["lidar"], "s.yaml", "lidar"), c);
+  lb::read_lidar_config(
+      lb::Fields(lb::load_yaml_text(yaml, "s.yaml").get("lidar"), "s.yaml", "lidar"), c);
   return c;
 }
 

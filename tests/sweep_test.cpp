@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -12,6 +11,7 @@
 #include <fstream>
 #include <lb/core/error.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
+#include <lb/scenarios/yaml_fields.hpp>
 #include <lb/sweeps/study.hpp>
 #include <lb/sweeps/sweep.hpp>
 #include <string>
@@ -136,15 +136,16 @@ TEST(Study, BadStudiesNameTheField) {
 TEST(Study, PatchedScenarioContent) {
   const lb::Study s = lb::load_study_file(kQuick);
   const std::string text = lb::study_point_scenario(s, 3);
-  const YAML::Node doc = YAML::Load(text);
-  EXPECT_EQ(doc["name"].as<std::string>(), "quick-0003");
-  EXPECT_EQ(doc["duration_s"].as<double>(), 3.0);
-  EXPECT_EQ(doc["sensors"]["lidar"]["rotation_hz"].as<double>(), 20.0);
-  EXPECT_EQ(doc["sensors"]["lidar"]["model"].as<std::string>(), "vlp16");
-  ASSERT_EQ(doc["detectors"].size(), 1u);
-  EXPECT_EQ(doc["detectors"][0]["name"].as<std::string>(), "geometric");
-  EXPECT_EQ(doc["detectors"][0]["params"]["cell_size_m"].as<double>(), 0.4);
-  EXPECT_FALSE(doc["outputs"]["report"].as<bool>());
+  const lb::YamlNode doc = lb::load_yaml_text(text, "point.yaml");
+  const lb::YamlNode lidar = doc.get("sensors").get("lidar");
+  EXPECT_EQ(doc.get("name").scalar(), "quick-0003");
+  EXPECT_EQ(doc.get("duration_s").number().value_or(-1), 3.0);
+  EXPECT_EQ(lidar.get("rotation_hz").number().value_or(-1), 20.0);
+  EXPECT_EQ(lidar.get("model").scalar(), "vlp16");
+  ASSERT_EQ(doc.get("detectors").size(), 1u);
+  EXPECT_EQ(doc.get("detectors")[0].get("name").scalar(), "geometric");
+  EXPECT_EQ(doc.get("detectors")[0].get("params").get("cell_size_m").number().value_or(-1), 0.4);
+  EXPECT_EQ(doc.get("outputs").get("report").scalar(), "false");
   // The scenario loads from anywhere and says what the point says.
   const fs::path file = temp_dir("patched") / "scenario.yaml";
   std::ofstream(file) << text;
@@ -164,11 +165,11 @@ TEST(Study, RelativePathsBecomeAbsolute) {
       "base: ../scenarios/monza_serraglio_parabolica.yaml\n"
       "overrides:\n  track: ../sim/tracks/monza.yaml\n",
       kSrc + "/studies/paths.yaml");
-  const YAML::Node doc = YAML::Load(lb::study_point_scenario(s, 0));
-  EXPECT_EQ(doc["track"].as<std::string>(), kSrc + "/sim/tracks/monza.yaml");
-  EXPECT_EQ(doc["detectors"][2]["params"]["model"].as<std::string>(),
+  const lb::YamlNode doc = lb::load_yaml_text(lb::study_point_scenario(s, 0), "point.yaml");
+  EXPECT_EQ(doc.get("track").scalar(), kSrc + "/sim/tracks/monza.yaml");
+  EXPECT_EQ(doc.get("detectors")[2].get("params").get("model").scalar(),
             kSrc + "/models/fcnn672.onnx");
-  EXPECT_EQ(doc["detectors"][0].as<std::string>(), "geometric");
+  EXPECT_EQ(doc.get("detectors")[0].scalar(), "geometric");
 }
 
 // studies/weather.yaml (docs/sweeps.md): the whole paper run at every point, fog down to MOR

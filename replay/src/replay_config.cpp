@@ -6,8 +6,7 @@
 namespace lb {
 
 void read_replay_config(const std::string& file, ReplayOptions& out) {
-  const YAML::Node root = load_yaml_file(file);
-  const Fields f(root, file);
+  const Fields f(load_yaml_file(file), file);
   out.config_file = file;
   if (f.has("detector")) {
     const Fields block = f.child("detector");

@@ -174,13 +174,13 @@ AssertionResult evaluate_one(const json& results, const Assertion& a) {
 
 std::vector<Assertion> read_assertions(const Fields& scenario) {
   std::vector<Assertion> out;
-  const YAML::Node list = scenario.node("assertions");
-  if (!list || list.IsNull()) return out;
-  if (!list.IsSequence())  // the value's line, as the elements' lines below
-    throw ConfigError(scenario.file(), yaml_line(list), scenario.field("assertions"),
+  const YamlNode list = scenario.node("assertions");
+  if (!list || list.is_null()) return out;
+  if (!list.is_sequence())  // the value's line, as the elements' lines below
+    throw ConfigError(scenario.file(), list.line(), scenario.field("assertions"),
                       "expected a list");
   for (std::size_t i = 0; i < list.size(); ++i)
-    out.push_back(read_one(scenario.element("assertions", i), scenario.file(), yaml_line(list[i])));
+    out.push_back(read_one(scenario.element("assertions", i), scenario.file(), list[i].line()));
   return out;
 }
 

@@ -102,9 +102,8 @@ DatasetConfig load_dataset_config(const std::string& path) {
   const Fields f(load_yaml_file(path), path);
   f.opt("track", c.track).opt("write_features", c.write_features);
   const Track track = load_track(c.track);
-  const YAML::Node list = f.node("splits");
-  if (!list || !list.IsSequence() || list.size() == 0)
-    f.fail("splits", "expected a non-empty list");
+  const YamlNode list = f.node("splits");
+  if (!list.is_sequence() || list.size() == 0) f.fail("splits", "expected a non-empty list");
   for (std::size_t i = 0; i < list.size(); ++i)
     c.splits.push_back(
         read_split(Fields(list[i], path, "splits[" + std::to_string(i) + "]"), track));

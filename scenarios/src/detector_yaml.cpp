@@ -9,16 +9,15 @@ namespace lb {
 DetectorSpec read_detector_block(const Fields& block) {
   DetectorSpec d;
   block.req("name", d.name).opt("plugin", d.plugin);
-  const YAML::Node params = block.node("params");
-  if (params && !params.IsMap()) block.fail("params", "expected a mapping");
-  for (auto it = params.begin(); params && it != params.end(); ++it) {
-    // A complex key (`? [a, b]`) would escape as YAML::BadConversion (exit 1).
+  const YamlNode params = block.node("params");
+  if (params && !params.is_map()) block.fail("params", "expected a mapping");
+  for (const auto& [key, value] : params.items()) {
+    // A complex key (`? [a, b]`) is no parameter name.
     // Its line is the mapping's (a flow map's, or a block map's first key), not `params:`'s.
-    if (!it->first.IsScalar())
+    if (!key.is_scalar())
       Fields(params, block.file(), block.field("params")).fail("", "keys must be plain names");
-    if (!it->second.IsScalar())
-      block.fail("params." + it->first.as<std::string>(), "expected a scalar");
-    d.params[it->first.as<std::string>()] = it->second.as<std::string>();
+    if (!value.is_scalar()) block.fail("params." + key.scalar(), "expected a scalar");
+    d.params[key.scalar()] = value.scalar();
   }
   // Model files are named relative to the file, so a run works from any folder (once, after
   // all params: resolving inside the loop re-prefixed a relative path per key).

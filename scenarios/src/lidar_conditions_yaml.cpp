@@ -10,7 +10,7 @@ namespace {
 // One ring (a sweep axis value) or a list of rings.
 void read_dead_rings(const Fields& f, std::vector<int>& out, int rings) {
   if (!f.has("dead_rings")) return;
-  if (f.node("dead_rings").IsScalar()) {
+  if (f.node("dead_rings").is_scalar()) {
     int r = 0;
     f.req("dead_rings", r);
     out = {r};

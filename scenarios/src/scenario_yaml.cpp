@@ -102,10 +102,10 @@ VehicleSpec read_vehicle(const Fields& f, ScenarioConfig& cfg, const Track& trac
     check_start(s, v.start_speed_mps, offset_m, track.length_m());
   }
   v.start_s_m = wrap_s(cfg.start_s_m + offset_m, track.length_m());
-  const YAML::Node steps = f.node("behaviours");
-  if (steps && !steps.IsSequence()) f.fail("behaviours", "expected a list");
+  const YamlNode steps = f.node("behaviours");
+  if (steps && !steps.is_sequence()) f.fail("behaviours", "expected a list");
   double last_t_s = 0.0;  // of the latest time trigger: steps fire in order
-  for (size_t i = 0; steps && i < steps.size(); ++i) {
+  for (size_t i = 0; i < steps.size(); ++i) {
     const Fields sf = f.element("behaviours", i);
     v.timeline.push_back(read_step(sf, track.description().lane_count, track.length_m()));
     const Trigger& at = v.timeline.back().at;
@@ -160,13 +160,13 @@ Track load_scenario_track(const Fields& f, const std::string& name) {
 }
 
 void read_detectors(const Fields& f, ScenarioConfig& cfg) {
-  const YAML::Node list = f.node("detectors");
+  const YamlNode list = f.node("detectors");
   if (!list) return;
-  if (!list.IsSequence()) f.fail("detectors", "expected a list");
+  if (!list.is_sequence()) f.fail("detectors", "expected a list");
   for (size_t i = 0; i < list.size(); ++i) {
     DetectorSpec d;
-    if (list[i].IsScalar()) {
-      d.name = list[i].as<std::string>();
+    if (list[i].is_scalar()) {
+      d.name = list[i].scalar();
     } else {
       d = read_detector_block(f.element("detectors", i));
     }
@@ -174,7 +174,7 @@ void read_detectors(const Fields& f, ScenarioConfig& cfg) {
     // Each detector writes detections/NAME.jsonl and a results.json entry under its name.
     for (const DetectorSpec& other : cfg.detectors)
       if (other.name == d.name)
-        throw ConfigError(f.file(), yaml_line(list[i]), "detectors[" + std::to_string(i) + "]",
+        throw ConfigError(f.file(), list[i].line(), "detectors[" + std::to_string(i) + "]",
                           "duplicate detector name '" + d.name + "'");
     cfg.detectors.push_back(d);
   }
@@ -250,8 +250,8 @@ ScenarioConfig load_scenario_file(const std::string& path, FieldLog* log) {
   cfg.track_loaded = std::make_shared<const Track>(load_scenario_track(f, cfg.track));
   const Track& track = *cfg.track_loaded;
   read_start(f, cfg, track);
-  const YAML::Node vs = f.node("vehicles");
-  if (!vs || !vs.IsSequence() || vs.size() == 0) f.fail("vehicles", "expected a non-empty list");
+  const YamlNode vs = f.node("vehicles");
+  if (!vs.is_sequence() || vs.size() == 0) f.fail("vehicles", "expected a non-empty list");
   for (size_t i = 0; i < vs.size(); ++i)
     cfg.vehicles.push_back(read_vehicle(f.element("vehicles", i), cfg, track));
   read_detectors(f, cfg);

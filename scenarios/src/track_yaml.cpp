@@ -9,24 +9,22 @@ namespace {
 constexpr double kMaxLap_m = 100000.0;  // longest closed centreline accepted [m]
 
 std::vector<Eigen::Vector2d> read_polyline(const Fields& f) {
-  const YAML::Node n = f.node("polyline");
-  if (!n || n.IsNull()) f.fail("polyline", "missing");
-  if (!n.IsSequence()) f.fail("polyline", "expected a list of [x_m, y_m] points");
+  const YamlNode n = f.node("polyline");
+  if (!n || n.is_null()) f.fail("polyline", "missing");
+  if (!n.is_sequence()) f.fail("polyline", "expected a list of [x_m, y_m] points");
   if (n.size() < 4) f.fail("polyline", "needs at least 4 points, has " + std::to_string(n.size()));
   std::vector<Eigen::Vector2d> pts;
   for (size_t i = 0; i < n.size(); ++i) {
-    const YAML::Node p = n[i];
+    const YamlNode p = n[i];
     const std::string field = f.field("polyline") + "[" + std::to_string(i) + "]";
-    if (!p.IsSequence() || p.size() != 2)
-      throw ConfigError(f.file(), yaml_line(p), field, "expected [x_m, y_m]");
-    try {
-      pts.emplace_back(p[0].as<double>(), p[1].as<double>());
-    } catch (const YAML::Exception&) {
-      throw ConfigError(f.file(), yaml_line(p), field, "wrong type (expected two numbers)");
-    }
-    if (!pts.back().allFinite()) throw ConfigError(f.file(), yaml_line(p), field, "not finite");
+    if (!p.is_sequence() || p.size() != 2)
+      throw ConfigError(f.file(), p.line(), field, "expected [x_m, y_m]");
+    const std::optional<double> x = p[0].number(), y = p[1].number();
+    if (!x || !y) throw ConfigError(f.file(), p.line(), field, "wrong type (expected two numbers)");
+    pts.emplace_back(*x, *y);
+    if (!pts.back().allFinite()) throw ConfigError(f.file(), p.line(), field, "not finite");
     if (i > 0 && (pts[i] - pts[i - 1]).norm() < 1e-6)
-      throw ConfigError(f.file(), yaml_line(p), field, "duplicate of the previous point");
+      throw ConfigError(f.file(), p.line(), field, "duplicate of the previous point");
   }
   // The closed polygon's perimeter bounds the lap: the Track tables its spline every 0.5 m, so
   // a point at 1e300 m was a std::length_error (exit 1) and an out-of-range cast to int.
@@ -37,7 +35,7 @@ std::vector<Eigen::Vector2d> read_polyline(const Fields& f) {
     f.fail("polyline", "the closed polyline is " + std::to_string(perimeter_m / 1000.0) +
                            " km long, more than 100 km (points are metres from the origin)");
   if ((pts.back() - pts.front()).norm() < 1e-6)
-    throw ConfigError(f.file(), yaml_line(n[n.size() - 1]),
+    throw ConfigError(f.file(), n[n.size() - 1].line(),
                       f.field("polyline") + "[" + std::to_string(n.size() - 1) + "]",
                       "repeats the first point (the loop closes implicitly)");
   return pts;
@@ -68,11 +66,11 @@ void check_utm_range(const Fields& parent, const GeoOrigin& o) {
 
 std::vector<TrackSection> read_sections(const Fields& f, double length_m) {
   std::vector<TrackSection> out;
-  const YAML::Node n = f.node("sections");
-  if (!n || n.IsNull()) return out;
-  if (!n.IsSequence()) f.fail("sections", "expected a list of {name, s_from_m, s_to_m}");
+  const YamlNode n = f.node("sections");
+  if (!n || n.is_null()) return out;
+  if (!n.is_sequence()) f.fail("sections", "expected a list of {name, s_from_m, s_to_m}");
   for (size_t i = 0; i < n.size(); ++i) {
-    Fields sf(n[i], f.file(), f.field("sections") + "[" + std::to_string(i) + "]");
+    const Fields sf = f.element("sections", i);
     TrackSection sec;
     sf.req("name", sec.name).req("s_from_m", sec.s_from_m).req("s_to_m", sec.s_to_m);
     sf.check_range("s_from_m", sec.s_from_m, 0.0, length_m);
@@ -97,8 +95,8 @@ double signed_area2(const std::vector<Eigen::Vector2d>& p) {
 }  // namespace
 
 TrackDescription load_track_file(const std::string& path) {
-  const YAML::Node root = load_yaml_file(path);
-  if (!root || root.IsNull()) throw ConfigError(path, 1, "(top level)", "empty file");
+  const YamlNode root = load_yaml_file(path);
+  if (!root || root.is_null()) throw ConfigError(path, 1, "(top level)", "empty file");
   Fields f(root, path);
   TrackDescription d;
   d.name = std::filesystem::path(path).stem().string();

@@ -56,14 +56,14 @@ StudyAxis read_axis(const Fields& axes, const std::string& key) {
     axes.fail(key, e.what());
   }
   if (key == "name") axes.fail(key, "the sweep sets each point's name");
-  const YAML::Node n = axes.node(key);
-  if (n.IsMap()) {
+  const YamlNode n = axes.node(key);
+  if (n.is_map()) {
     a.values = read_range(axes.child(key));
-  } else if (n.IsSequence()) {
+  } else if (n.is_sequence()) {
     for (std::size_t i = 0; i < n.size(); ++i) {
-      if (!n[i].IsScalar())
+      if (!n[i].is_scalar())
         axes.fail(key, "values must be scalars (item " + std::to_string(i) + ")");
-      a.values.push_back(n[i].Scalar());
+      a.values.push_back(n[i].scalar());
     }
     if (a.values.empty()) axes.fail(key, "empty list of values");
     if (std::set<std::string>(a.values.begin(), a.values.end()).size() != a.values.size())
@@ -171,7 +171,7 @@ void validate_points(const Study& s, const Fields& f) {
   }
 }
 
-Study read_study(const YAML::Node& root, const std::string& file, StudyChecks checks) {
+Study read_study(const YamlNode& root, const std::string& file, StudyChecks checks) {
   const Fields f(root, file);
   Study s;
   s.file = file;
@@ -182,32 +182,30 @@ Study read_study(const YAML::Node& root, const std::string& file, StudyChecks ch
   s.base = fs::path(base).is_absolute() ? base : (study_dir / base).lexically_normal().string();
   if (!fs::is_regular_file(s.base)) f.fail("base", "no such file: " + s.base);
   if (fs::equivalent(s.base, file)) f.fail("base", "names the study itself, not a scenario");
-  const YAML::Node axes = f.node("axes");
-  if (axes && !axes.IsNull()) {
+  const YamlNode axes = f.node("axes");
+  if (axes && !axes.is_null()) {
     const Fields af = f.child("axes");
     std::size_t n = 1;
-    for (auto it = axes.begin(); it != axes.end(); ++it) {
-      if (!it->first.IsScalar()) af.fail("", "axis names must be dotted paths");
-      s.axes.push_back(read_axis(af, it->first.Scalar()));
+    for (const auto& item : axes.items()) {
+      if (!item.first.is_scalar()) af.fail("", "axis names must be dotted paths");
+      s.axes.push_back(read_axis(af, item.first.scalar()));
       n *= s.axes.back().values.size();
       if (n > kMaxStudyPoints)
         af.fail(s.axes.back().path, "more than " + std::to_string(kMaxStudyPoints) + " points");
     }
   }
-  const YAML::Node ov = f.node("overrides");
-  if (ov && !ov.IsNull()) {
+  const YamlNode ov = f.node("overrides");
+  if (ov && !ov.is_null()) {
     const Fields of = f.child("overrides");
-    for (auto it = ov.begin(); it != ov.end(); ++it) {
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : "";
+    for (const auto& item : ov.items()) {
+      const std::string& key = item.first.scalar();  // "" for a complex key: not a path
       try {
         split_scenario_path(key);
       } catch (const std::invalid_argument& e) {
         of.fail(key, e.what());
       }
       if (key == "name") of.fail(key, "the sweep sets each point's name");
-      YAML::Emitter e;
-      e << of.node(key);
-      s.overrides.push_back({key, e.c_str(), of.line_of(key)});
+      s.overrides.push_back({key, of.node(key).text(), of.line_of(key)});
     }
   }
   s.metrics = read_metrics(f);
@@ -217,7 +215,7 @@ Study read_study(const YAML::Node& root, const std::string& file, StudyChecks ch
 }
 
 // Anything else yaml-cpp or the file system throws on odd input is bad input too.
-Study read_study_safely(const YAML::Node& root, const std::string& file,
+Study read_study_safely(const YamlNode& root, const std::string& file,
                         StudyChecks checks = StudyChecks::kEveryPoint) {
   try {
     return read_study(root, file, checks);
@@ -278,14 +276,7 @@ Study load_study_file(const std::filesystem::path& path, StudyChecks checks) {
 }
 
 Study load_study_text(const std::string& text, const std::string& file_label) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file_label, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                      "YAML syntax error: " + e.msg);
-  }
-  return read_study_safely(root, file_label);
+  return read_study_safely(load_yaml_text(text, file_label), file_label);
 }
 
 }  // namespace lb

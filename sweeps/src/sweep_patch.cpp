@@ -1,6 +1,7 @@
 // Dotted-path patches on a scenario's YAML tree. yaml-cpp nodes are references: `reset` moves
 // a cursor, assignment would overwrite the node it points at; reads go through const nodes so
 // that a lookup never adds a key.
+#include <lb/core/read_file.hpp>
 #include <lb/scenarios/yaml_fields.hpp>
 #include <stdexcept>
 
@@ -113,8 +114,11 @@ std::vector<std::string> split_scenario_path(const std::string& path) {
 
 PatchInput patch_input(const Study& s) {
   PatchInput in;
-  in.base = load_yaml_file(s.base);
-  if (!in.base.IsMap()) throw ConfigError(s.base, 1, "(top level)", "expected a mapping");
+  // The loaders' checks and messages (size, UTF-8, syntax), then a tree of sweeps' own to patch
+  // (the adapter's nodes are read-only).
+  if (!load_yaml_file(s.base).is_map())
+    throw ConfigError(s.base, 1, "(top level)", "expected a mapping");
+  in.base = YAML::Load(read_file(s.base));
   resolve_paths(in.base, fs::path(s.base).parent_path());
   in.study_dir = fs::absolute(fs::path(s.file)).parent_path();
   for (const StudyOverride& o : s.overrides) in.overrides.emplace_back(o.path, YAML::Load(o.yaml));

@@ -1,6 +1,7 @@
 #pragma once
 // Patching a base scenario's YAML at dotted paths (study axes and overrides). Private to
-// scenarios/src: the study loader and the sweep runner share it.
+// sweeps/src (the study loader and the sweep runner share it), the one place outside scenarios'
+// adapter that handles yaml-cpp trees: lb_sweeps links yaml-cpp privately.
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>

@@ -37,10 +37,9 @@ fs::path prepare_point(const Study& s, const fs::path& dir, std::size_t i) {
   fs::create_directories(tmp);
   const std::string yaml = study_point_scenario(s, i);
   write_file_atomic(tmp / "scenario.yaml", yaml);
-  const YAML::Node doc = YAML::Load(yaml);
-  const YAML::Node& t = doc["target"];
+  const YamlNode t = load_yaml_text(yaml, (tmp / "scenario.yaml").string()).get("target");
   write_file_atomic(tmp / kSweepPointJson,
-                    point_json(s, i, t && t.IsScalar() ? t.Scalar() : "van").dump(2) + "\n");
+                    point_json(s, i, t.is_scalar() ? t.scalar() : "van").dump(2) + "\n");
   return tmp;
 }
 

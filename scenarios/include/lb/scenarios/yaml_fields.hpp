@@ -1,23 +1,55 @@
 #pragma once
 // The one way YAML files are read: every loader (track, sensor, scenario, study) walks its
 // nodes through Fields, which reports a bad value as "file:line: field 'a.b': why" (exit 2)
-// and rejects keys it was not asked for. yaml-cpp stays inside scenarios/.
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
+// and rejects keys it was not asked for. yaml-cpp stays behind this adapter: its types appear
+// only in yaml_fields.cpp (and in sweeps' private patcher), never in a public header, so a
+// loader's users do not compile against yaml-cpp.
 #include <cstddef>
 #include <lb/core/error.hpp>
 #include <lb/core/limits.hpp>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lb {
 
+// A read-only handle on one node of a loaded document (the document stays alive while a handle
+// on any of its nodes does). A handle of a key that is absent is "undefined": false, of no
+// kind, size 0. Lookups never add keys.
+class YamlNode {
+ public:
+  struct Impl;  // yaml_fields.cpp: the yaml-cpp node
+  YamlNode();   // undefined
+  explicit YamlNode(std::shared_ptr<const Impl> impl);
+
+  explicit operator bool() const;  // present (a null value counts as present)
+  bool is_null() const;
+  bool is_map() const;
+  bool is_sequence() const;
+  bool is_scalar() const;
+  std::size_t size() const;                                  // of a sequence or map, else 0
+  YamlNode operator[](std::size_t i) const;                  // item i of a sequence
+  YamlNode get(const std::string& key) const;                // the value of a map's key
+  std::vector<std::pair<YamlNode, YamlNode>> items() const;  // a map's (key, value) pairs
+  const std::string& scalar() const;                         // a scalar's text ("" for any other)
+  std::optional<double> number() const;                      // a scalar read as a number
+  int line() const;                                          // 1-based, 0 when unknown
+  std::string text() const;                                  // the node written as YAML
+
+  const Impl* impl() const { return impl_.get(); }  // nullptr when undefined
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
 // Loads a YAML file; a missing file, a file over kMaxYamlBytes, one that is not UTF-8 (a
 // UTF-16 byte-order mark, invalid bytes) or a syntax error becomes a ConfigError with its line.
-YAML::Node load_yaml_file(const std::string& path);
+YamlNode load_yaml_file(const std::string& path);
+// Parses YAML text; a syntax error is a ConfigError naming `label` and the line.
+YamlNode load_yaml_text(const std::string& text, const std::string& label);
 // The line (1-based) of the first byte that is not valid UTF-8 (or a NUL: UTF-16 without a
 // byte-order mark), 0 when all of it is.
 int first_invalid_utf8_line(const std::string& bytes);
@@ -32,13 +64,15 @@ using FieldLog = std::set<std::string>;
 class Fields {
  public:
   // `node` must be a map (else ConfigError); `path` is the dotted name of the node ("" at root).
-  Fields(const YAML::Node& node, std::string file, std::string path = "");
+  Fields(const YamlNode& node, std::string file, std::string path = "");
 
   // Logs every field asked for from here on, here and in the blocks below (nullptr: none).
   void log_to(FieldLog* log) { log_ = log; }
 
   bool has(const std::string& key) const;
-  // Reads key into out when present (else leaves the default); a wrong type is a ConfigError.
+  // Reads key into out when present (else leaves the default); a wrong type is a ConfigError,
+  // as is a number that is not finite (.nan, .inf). Instantiated in yaml_fields.cpp for bool,
+  // int, unsigned, std::uint64_t, double, std::string and vectors of int, double and string.
   template <class T>
   const Fields& opt(const std::string& key, T& out) const;
   template <class T>
@@ -50,7 +84,8 @@ class Fields {
   Fields child(const std::string& key) const;  // the map under key (must exist)
   // The map at list[i] of the list under key, named "key[i]" (a non-map is a ConfigError).
   Fields element(const std::string& key, std::size_t i) const;
-  YAML::Node node(const std::string& key) const;
+  // The value under key (undefined when absent), marked as known like opt().
+  YamlNode node(const std::string& key) const;
   // Throws for any key that no opt/req/child/node call asked for, listing the known ones (those
   // and the keys has() asked about).
   void finish() const;
@@ -65,10 +100,10 @@ class Fields {
 
  private:
   template <class T>
-  T convert(const std::string& key, const YAML::Node& n) const;
+  T convert(const std::string& key, const YamlNode& n) const;
   void ask(const std::string& key) const;  // marks key as known (used_) and logs it
   void log(const std::string& key) const;
-  YAML::Node node_;
+  YamlNode node_;
   std::string file_;
   std::string path_;
   mutable std::set<std::string> used_;   // read: finish() accepts them
@@ -76,53 +111,8 @@ class Fields {
   FieldLog* log_ = nullptr;
 };
 
-// Line (1-based) of a node, 0 when unknown.
-int yaml_line(const YAML::Node& n);
-
 // "a, b, c": the names (stems) of the *.yaml files in dir, sorted so that an error message
 // listing the shipped tracks or LiDAR models reads the same on every machine.
 std::string yaml_names_in(const std::string& dir);
-
-// Every number a loader reads must be finite: yaml-cpp accepts .nan and .inf, and no field of
-// any file has a meaning for them (they reached Embree's ray asserts and SUMO; issue 26).
-inline bool finite_value(double v) { return std::isfinite(v); }
-inline bool finite_value(const std::vector<double>& v) {
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
-}
-template <class T>
-bool finite_value(const T&) {
-  return true;
-}
-
-template <class T>
-T Fields::convert(const std::string& key, const YAML::Node& n) const {
-  T v{};
-  try {
-    v = n.as<T>();
-  } catch (const YAML::Exception&) {
-    fail(key, "wrong type");
-  }
-  if (!finite_value(v)) fail(key, "must be a finite number");
-  return v;
-}
-
-template <class T>
-const Fields& Fields::opt(const std::string& key, T& out) const {
-  ask(key);
-  const YAML::Node n = node_[key];
-  if (n && !n.IsNull()) out = convert<T>(key, n);
-  return *this;
-}
-
-template <class T>
-const Fields& Fields::req(const std::string& key, T& out) const {
-  ask(key);
-  const YAML::Node n = node_[key];
-  if (!n || n.IsNull()) fail(key, "missing");
-  out = convert<T>(key, n);
-  return *this;
-}
 
 }  // namespace lb

@@ -275,6 +275,15 @@ TEST(LidarYaml, ScenarioBlockIsRead) {
 TEST(LidarYaml, BadValuesNameFileLineAndField) {
   EXPECT_EQ(config_error("lidar:\n  model: vlp16\n  rotation_hz: 25\n"),
             "s.yaml:3: field 'lidar.rotation_hz': must be in [5.000000, 20.000000]");
+  // One rule: a config built in code gets the loader's message from validate().
+  lb::LidarConfig built = config_from("lidar:\n  model: vlp16\n");
+  built.rotation_hz = 25.0;
+  try {
+    lb::validate(built);
+    ADD_FAILURE() << "no error";
+  } catch (const lb::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "lidar config: field 'rotation_hz': must be in [5.000000, 20.000000]");
+  }
   EXPECT_NE(
       config_error("lidar:\n  return_mode: both\n").find("s.yaml:2: field 'lidar.return_mode'"),
       std::string::npos);

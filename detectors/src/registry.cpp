@@ -7,22 +7,35 @@ namespace lb {
 // called here explicitly (no static-initialisation tricks).
 void register_builtin_detectors(DetectorRegistry& registry);
 
-void DetectorRegistry::add(const std::string& name, DetectorFactory factory) {
-  factories_[name] = std::move(factory);
+void DetectorRegistry::add(const std::string& name, DetectorFactory factory,
+                           DetectorValidator validate) {
+  entries_[name] = {std::move(factory), std::move(validate)};
 }
 
-bool DetectorRegistry::has(const std::string& name) const { return factories_.count(name) > 0; }
+bool DetectorRegistry::has(const std::string& name) const { return entries_.count(name) > 0; }
+
+const DetectorRegistry::Entry& DetectorRegistry::entry(const std::string& name) const {
+  const auto it = entries_.find(name);
+  if (it == entries_.end()) throw std::invalid_argument("unknown detector '" + name + "'");
+  return it->second;
+}
 
 std::unique_ptr<Detector> DetectorRegistry::create(const std::string& name,
                                                    const DetectorParams& params) const {
-  const auto it = factories_.find(name);
-  if (it == factories_.end()) throw std::invalid_argument("unknown detector '" + name + "'");
-  return it->second(params);
+  return entry(name).create(params);
+}
+
+void DetectorRegistry::validate(const std::string& name, const DetectorParams& params) const {
+  const Entry& e = entry(name);
+  if (e.validate)
+    e.validate(params);
+  else
+    e.create(params);
 }
 
 std::vector<std::string> DetectorRegistry::names() const {
   std::vector<std::string> out;
-  for (const auto& [name, f] : factories_) out.push_back(name);
+  for (const auto& [name, e] : entries_) out.push_back(name);
   return out;
 }
 

@@ -48,8 +48,9 @@ void check_detector(const Fields& f, const std::string& field, const DetectorSpe
       names += (names.empty() ? "" : ", ") + n;
     f.fail(field, "unknown detector '" + d.name + "' (built in: " + names + "; or plugin: FILE)");
   }
+  // Without building it: the fcnn detector would load its network here and again to run.
   try {
-    detector_registry().create(d.name, d.params);
+    detector_registry().validate(d.name, d.params);
   } catch (const std::invalid_argument& e) {
     f.fail(field, e.what());
   } catch (const std::exception& e) {

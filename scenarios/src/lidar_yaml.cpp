@@ -181,7 +181,9 @@ void read_lidar_config(const Fields& f, LidarConfig& out) {
     out.rotation_hz = out.spec.rotation_hz_default;
   }
   f.opt("rotation_hz", out.rotation_hz);
-  f.check_range("rotation_hz", out.rotation_hz, out.spec.rotation_hz_min, out.spec.rotation_hz_max);
+  // validate()'s rule (sensors), reported here at the field's line.
+  if (const std::string why = rotation_hz_problem(out.spec, out.rotation_hz); !why.empty())
+    f.fail("rotation_hz", why);
   if (f.has("return_mode")) {
     std::string m;
     f.req("return_mode", m);

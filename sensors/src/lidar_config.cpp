@@ -39,13 +39,17 @@ void validate_spray(const Weather& w) {
 
 }  // namespace
 
+std::string rotation_hz_problem(const LidarSpec& s, double hz) {
+  if (hz >= s.rotation_hz_min && hz <= s.rotation_hz_max) return "";
+  return "must be in [" + std::to_string(s.rotation_hz_min) + ", " +
+         std::to_string(s.rotation_hz_max) + "]";
+}
+
 void validate(const LidarConfig& c) {
   const LidarSpec& s = c.spec;
   if (s.lasers.empty()) bad("model", "the model '" + s.name + "' has no lasers");
-  if (!(c.rotation_hz >= s.rotation_hz_min && c.rotation_hz <= s.rotation_hz_max))
-    bad("rotation_hz", std::to_string(c.rotation_hz) + " Hz is outside the " + s.name + "'s " +
-                           std::to_string(s.rotation_hz_min) + ".." +
-                           std::to_string(s.rotation_hz_max) + " Hz");
+  if (const std::string why = rotation_hz_problem(s, c.rotation_hz); !why.empty())
+    bad("rotation_hz", why);
   if (!s.supports(c.return_mode))
     bad("return_mode",
         std::string("the ") + s.name + " has no '" + to_string(c.return_mode) + "' return mode");

@@ -1,7 +1,6 @@
 // The one file of the FCNN detector where OpenCV types appear: model loading, the in-memory
 // network builder, inference through cv::dnn, and reading a file's blobs for oneDNN.
 #include <algorithm>
-#include <filesystem>
 #include <lb/core/error.hpp>
 #include <lb/detectors/fcnn_model.hpp>
 #include <map>
@@ -27,9 +26,8 @@ class OpenCvNet final : public FcnnNet::Impl {
 };
 
 void select_backend(cv::dnn::Net& net, FcnnBackend backend) {
+  require_fcnn_backend(backend);
   if (backend == FcnnBackend::kCuda) {
-    if (!fcnn_cuda_available())
-      throw RuntimeError("fcnn: backend 'cuda' requested but this OpenCV has no CUDA DNN backend");
     net.setPreferableBackend(cv::dnn::DNN_BACKEND_CUDA);
     net.setPreferableTarget(cv::dnn::DNN_TARGET_CUDA);
     return;
@@ -82,27 +80,13 @@ std::string one_line(std::string s) {
 
 // readNetFromONNX / readNetFromCaffe with the project's messages.
 cv::dnn::Net read_net(const std::string& model_path, const std::string& weights_path) {
-  namespace fs = std::filesystem;
-  if (model_path.empty()) throw std::invalid_argument("model: no model file given");
-  if (!fs::is_regular_file(model_path))
-    throw std::invalid_argument("model: file '" + model_path + "' not found");
+  const std::string weights = fcnn_caffe_weights(model_path, weights_path);
   cv::dnn::Net net;
-  const std::string ext = fs::path(model_path).extension().string();
   // The importers log their own "[ERROR:0@...]" line before they throw: ours is the message.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
-    if (ext == ".onnx") {
-      net = cv::dnn::readNetFromONNX(model_path);
-    } else if (ext == ".prototxt") {
-      const std::string weights =
-          weights_path.empty() ? fs::path(model_path).replace_extension(".caffemodel").string()
-                               : weights_path;
-      if (!fs::is_regular_file(weights))
-        throw std::invalid_argument("weights: file '" + weights + "' not found");
-      net = cv::dnn::readNetFromCaffe(model_path, weights);
-    } else {
-      throw std::invalid_argument("model: '" + model_path + "' is neither .onnx nor .prototxt");
-    }
+    net = weights.empty() ? cv::dnn::readNetFromONNX(model_path)
+                          : cv::dnn::readNetFromCaffe(model_path, weights);
   } catch (const cv::Exception& e) {
     // e.what() is several lines (version, source file); the reason alone is one line.
     throw RuntimeError("fcnn: OpenCV cannot load '" + model_path +
@@ -113,6 +97,11 @@ cv::dnn::Net read_net(const std::string& model_path, const std::string& weights_
 }
 
 }  // namespace
+
+void require_fcnn_backend(FcnnBackend backend) {
+  if (backend == FcnnBackend::kCuda && !fcnn_cuda_available())
+    throw RuntimeError("fcnn: backend 'cuda' requested but this OpenCV has no CUDA DNN backend");
+}
 
 std::unique_ptr<FcnnNet::Impl> load_opencv_net(const std::string& model_path,
                                                const std::string& weights_path,

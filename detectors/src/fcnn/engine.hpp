@@ -22,6 +22,14 @@ struct FcnnFileNet {
   FcnnWeights weights;
 };
 
+// model_check.cpp: the model path's checks before any importer reads it, for loading and
+// validation alike. std::invalid_argument for a missing model or weights file or an extension
+// that is neither .onnx nor .prototxt; the Caffe weights file of a .prototxt (weights_path, or
+// the model's stem with .caffemodel), "" for an .onnx.
+std::string fcnn_caffe_weights(const std::string& model_path, const std::string& weights_path);
+
+// dnn_adapter.cpp: RuntimeError unless this OpenCV runs `backend` (cuda needs its CUDA build).
+void require_fcnn_backend(FcnnBackend backend);
 // dnn_adapter.cpp: OpenCV DNN networks from a file or from the layer list.
 std::unique_ptr<FcnnNet::Impl> load_opencv_net(const std::string& model_path,
                                                const std::string& weights_path,
@@ -34,6 +42,8 @@ std::unique_ptr<FcnnNet::Impl> build_opencv_net(const FcnnArchitecture& arch,
 // stride or pad).
 FcnnFileNet read_fcnn_file(const std::string& model_path, const std::string& weights_path);
 
+// onednn_adapter.cpp: RuntimeError unless this CPU runs `precision` (bf16 needs AVX512_BF16).
+void require_fcnn_precision(FcnnPrecision precision);
 // onednn_adapter.cpp: the network as oneDNN primitives.
 std::unique_ptr<FcnnNet::Impl> build_onednn_net(const FcnnArchitecture& arch,
                                                 const FcnnWeights& weights,

@@ -302,14 +302,18 @@ void OneDnnNet::forward(const FcnnFeatures& f, FcnnRawOutput& out) {
 std::unique_ptr<FcnnNet::Impl> build_onednn_net(const FcnnArchitecture& arch,
                                                 const FcnnWeights& weights,
                                                 FcnnPrecision precision) {
-  if (!fcnn_precision_available(precision))
-    throw RuntimeError(std::string("fcnn: precision '") + to_string(precision) +
-                       "' needs a CPU with AVX512_BF16 (oneDNN's avx512_core_bf16)");
+  require_fcnn_precision(precision);
   try {
     return std::make_unique<OneDnnNet>(arch, weights, precision);
   } catch (const dnnl::error& e) {
     throw RuntimeError(std::string("fcnn: oneDNN: ") + e.what());
   }
+}
+
+void require_fcnn_precision(FcnnPrecision precision) {
+  if (!fcnn_precision_available(precision))
+    throw RuntimeError(std::string("fcnn: precision '") + to_string(precision) +
+                       "' needs a CPU with AVX512_BF16 (oneDNN's avx512_core_bf16)");
 }
 
 void set_onednn_threads(int threads) {

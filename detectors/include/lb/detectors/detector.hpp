@@ -29,16 +29,27 @@ class Detector {
 // std::invalid_argument("key: why") for a bad one.
 using DetectorParams = std::map<std::string, std::string>;
 using DetectorFactory = std::function<std::unique_ptr<Detector>(const DetectorParams&)>;
+// Throws what the factory would for the same params, without building the detector (a
+// network's model file is not loaded).
+using DetectorValidator = std::function<void(const DetectorParams&)>;
 
 class DetectorRegistry {
  public:
-  void add(const std::string& name, DetectorFactory factory);
+  void add(const std::string& name, DetectorFactory factory, DetectorValidator validate = {});
   bool has(const std::string& name) const;
   std::unique_ptr<Detector> create(const std::string& name, const DetectorParams& params) const;
+  // The checks before a run: the entry's validator; a detector added without one is built and
+  // dropped.
+  void validate(const std::string& name, const DetectorParams& params) const;
   std::vector<std::string> names() const;
 
  private:
-  std::map<std::string, DetectorFactory> factories_;
+  struct Entry {
+    DetectorFactory create;
+    DetectorValidator validate;
+  };
+  const Entry& entry(const std::string& name) const;  // std::invalid_argument when unknown
+  std::map<std::string, Entry> entries_;
 };
 
 // For the evaluation's warm-up (docs/evaluation.md): the sweeps a built-in detector needs

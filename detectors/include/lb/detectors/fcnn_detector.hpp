@@ -54,6 +54,13 @@ FcnnConfig parse_fcnn_params(const DetectorParams& params);
 // 1 whenever the features are not the (mirror-invariant) 6-channel layout.
 void validate_mirror_passes(const FcnnConfig& config);
 
+// What FcnnDetector(config) would refuse, without loading the network (the registry's
+// validation): the model and weights files present and readable, an .onnx file a
+// protocol-buffers message with a graph, the backend and precision available here. Throws what
+// loading throws (std::invalid_argument "model: ..." / "weights: ...", RuntimeError "fcnn: ...").
+// A well-formed file of another network is found only when the detector is built.
+void check_fcnn_config(const FcnnConfig& config);
+
 // The registry factory: make_fcnn_detector(params) = FcnnDetector(parse_fcnn_params(params)).
 std::unique_ptr<Detector> make_fcnn_detector(const DetectorParams& params);
 

@@ -13,7 +13,8 @@ namespace lb {
 DetectorSpec read_detector_block(const Fields& block);
 
 // Every detector must exist and accept its parameters before anything runs: ConfigError on
-// `field` of `f` otherwise (an unknown name lists the built-in ones).
+// `field` of `f` otherwise (an unknown name lists the built-in ones). A built-in detector is
+// checked by its registry validator, not built; a plugin is loaded and built.
 void check_detector(const Fields& f, const std::string& field, const DetectorSpec& d);
 
 }  // namespace lb

@@ -10,6 +10,7 @@
 #include <lb/sim/ray_cast.hpp>
 #include <lb/sim/ray_scene.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace lb {
@@ -43,6 +44,9 @@ struct LidarConfig {
 
 // Throws ConfigError (file "lidar config") for values outside what the spec allows.
 void validate(const LidarConfig& config);
+// The one rule for a rotation rate: "" when `hz` is within the spec's rotation_hz min..max, else
+// why not. validate() applies it, and the scenario loader reports it at the field's line.
+std::string rotation_hz_problem(const LidarSpec& spec, double hz);
 
 class LidarScanner {
  public:

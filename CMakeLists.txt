@@ -49,8 +49,11 @@ lb_add_library(lb_eval eval lb_core lb_formats)
 target_link_libraries(lb_eval PRIVATE Boost::headers)  # Boost.Graph's matching (tracking.cpp)
 # The run's report: HTML pages, gnuplot figures, the compare page (report/), on eval's results.
 lb_add_library(lb_report report lb_eval lb_formats)
-# The scenario model and its loaders (every YAML file through Fields, validated once).
-lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval yaml-cpp)
+# The scenario model and its loaders (every YAML file through Fields, validated once). yaml-cpp
+# only behind scenarios' adapter (yaml_fields.cpp): the loaders' headers name lb::Fields and
+# lb::YamlNode, never a YAML:: type.
+lb_add_library(lb_scenarios scenarios lb_sim lb_sensors lb_detectors lb_eval)
+target_link_libraries(lb_scenarios PRIVATE yaml-cpp)
 target_compile_definitions(lb_scenarios PUBLIC LB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # KITTI-format data: a frame's labels (objects, occlusion from the camera, calib), dataset
 # export (`lidarbench dataset`), merges. OpenCV for the camera images (dataset_camera.cpp).
@@ -65,6 +68,8 @@ target_link_libraries(lb_runner PRIVATE Threads::Threads)  # the detector lanes
 # replay of recordings (`detect`), and the scenario CI suite.
 lb_add_library(lb_offline_eval offline_eval lb_runner)
 lb_add_library(lb_sweeps sweeps lb_runner)
+# Sweeps patch a scenario's YAML tree (sweeps/src/sweep_patch.cpp): yaml-cpp of their own, private.
+target_link_libraries(lb_sweeps PRIVATE yaml-cpp)
 lb_add_library(lb_replay replay lb_runner)
 lb_add_library(lb_ci ci lb_runner)
 # The bench report (`lidarbench bench`): figures from the benchmarks' JSON against their targets

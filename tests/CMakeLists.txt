@@ -24,6 +24,7 @@ lb_add_test(cloud_io_test lb_formats)
 lb_add_test(core_test lb_core)
 lb_add_test(dataset_test lb_runner lb::opencv)  # + the camera images read back
 lb_add_test(detector_params_test lb_detectors)
+lb_add_test(detector_validate_test lb_scenarios)
 lb_add_test(fcnn_cluster_test lb_detectors)
 lb_add_test(fcnn_mirror_test lb_detectors)
 lb_add_test(fcnn_onednn_test lb_detectors)

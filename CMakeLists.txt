@@ -21,7 +21,8 @@ include(cmake/ProjectOptions.cmake)
 #   formats <- eval <- report ; all of those <- scenarios <- dataset <- runner (+ report) <-
 #   offline_eval, sweeps, replay, ci ;
 #   detectors <- bench ; everything <- apps ; sensors <- testing (tests and benchmarks only)
-lb_add_library(lb_core core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
+lb_add_library(lb_core core Eigen3::Eigen nlohmann_json::nlohmann_json)
+# spdlog is no public header's: each library that logs links it PRIVATE itself.
 # The on-disk formats (PCD, KITTI, pcap/VLP-16 packets, NMEA) and the text helpers every reader
 # and writer shares (CSV lines, XML/HTML escaping, KITTI's types).
 lb_add_library(lb_formats formats lb_core)
@@ -29,13 +30,14 @@ target_link_libraries(lb_formats PRIVATE lb::pcl)  # PCD, in formats/src/pcl_ada
 lb_add_library(lb_sim sim lb_core)
 # Embree, GeographicLib and libsumo stay behind sim's own sources (ray_scene_impl.hpp, geo.cpp,
 # sumo_adapter.cpp): none of their headers is in a public one.
-target_link_libraries(lb_sim PRIVATE embree lb::geographiclib lb::libsumo)
+target_link_libraries(lb_sim PRIVATE embree lb::geographiclib lb::libsumo spdlog::spdlog)
 target_compile_definitions(lb_sim PRIVATE
   LB_NETCONVERT="${NETCONVERT_EXECUTABLE}" LB_SUMO="${SUMO_EXECUTABLE}")
 lb_add_library(lb_sensors sensors lb_sim lb_formats)
 # Boost.Random (the range noise), the MCAP chunk codecs (mcap_compression.cpp) and GeographicLib
 # (the receiver's geodesy, through sim/geo.hpp): private to sensors' sources.
-target_link_libraries(lb_sensors PRIVATE lb::geographiclib Boost::headers lb::zstd lb::lz4)
+target_link_libraries(lb_sensors PRIVATE lb::geographiclib Boost::headers lb::zstd lb::lz4
+  spdlog::spdlog)
 lb_add_library(lb_detectors detectors lb_core)
 # PCL and OpenCV only behind detectors' adapters (pcl_adapter.cpp, opencv_adapter.cpp,
 # fcnn/dnn_adapter.cpp).
@@ -62,15 +64,17 @@ target_link_libraries(lb_dataset PRIVATE lb::opencv)
 # The runner: the tick loop, its stages, checkpoints, the run folder, the run's frames read
 # back and the run as an MCAP bag; the KITTI tracking output through lb_dataset's labels.
 lb_add_library(lb_runner runner lb_dataset lb_report)
-target_link_libraries(lb_runner PRIVATE Threads::Threads)  # the detector lanes
+target_link_libraries(lb_runner PRIVATE Threads::Threads spdlog::spdlog)  # Threads: the detector lanes
 # The workflows on top of the runner, each its own library: offline evaluation of external
 # detections (`eval`), sweeps (study files, points as child processes, the table and figures),
 # replay of recordings (`detect`), and the scenario CI suite.
 lb_add_library(lb_offline_eval offline_eval lb_runner)
+target_link_libraries(lb_offline_eval PRIVATE spdlog::spdlog)
 lb_add_library(lb_sweeps sweeps lb_runner)
 # Sweeps patch a scenario's YAML tree (sweeps/src/sweep_patch.cpp): yaml-cpp of their own, private.
 target_link_libraries(lb_sweeps PRIVATE yaml-cpp)
 lb_add_library(lb_replay replay lb_runner)
+target_link_libraries(lb_replay PRIVATE spdlog::spdlog)
 lb_add_library(lb_ci ci lb_runner)
 # The bench report (`lidarbench bench`): figures from the benchmarks' JSON against their targets
 # (bench/src; the benchmark executables are bench/*_bench.cpp).
@@ -81,7 +85,7 @@ lb_add_library(lb_testing testing lb_sensors)
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(lidarbench ${app_srcs})
 target_link_libraries(lidarbench PRIVATE lb_sweeps lb_replay lb_ci lb_offline_eval lb_bench CLI11::CLI11
-  lb_warnings)
+  spdlog::spdlog lb_warnings)
 
 # The plugin SDK: the headers a detector plugin uses, as one INTERFACE target (the in-tree
 # example plugins use it too), installed with a package config so that a plugin builds out of

@@ -82,8 +82,8 @@ add_executable(e2e_test ${e2e_srcs})
 target_link_libraries(e2e_test PRIVATE lb_sweeps lb_replay lb_ci lb_offline_eval lb_testing GTest::gtest_main
   lb_warnings)
 # The browser test reads Chromium's screenshot and the figures with OpenCV; the robustness test
-# calls libsumo itself.
-target_link_libraries(e2e_test PRIVATE lb::opencv lb::libsumo)
+# calls libsumo and logs through spdlog itself.
+target_link_libraries(e2e_test PRIVATE lb::opencv lb::libsumo spdlog::spdlog)
 target_compile_definitions(e2e_test PRIVATE ${lb_test_defs})
 add_dependencies(e2e_test lidarbench)
 add_test(NAME e2e.lidarbench_binary COMMAND lidarbench --help)

@@ -1,8 +1,8 @@
 // `lidarbench lidar frame --scenario S --time T --out F.pcd|.bin`: one revolution of a scenario.
 #include <cstdio>
 #include <lb/core/error.hpp>
-#include <lb/runner/lidar_frame.hpp>
 #include <lb/formats/cloud_io.hpp>
+#include <lb/runner/lidar_frame.hpp>
 #include <lb/scenarios/scenario_yaml.hpp>
 #include <memory>
 #include <set>

@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <lb/core/error.hpp>
-#include <lb/offline_eval/offline_eval.hpp>
 #include <lb/formats/cloud_io.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/runner/mcap_export.hpp>
 #include <lb/runner/runner.hpp>

@@ -8,8 +8,6 @@
 #include <lb/dataset/dataset.hpp>
 #include <lb/detectors/fcnn_features.hpp>
 #include <lb/formats/cloud_io.hpp>
-#include <lb/dataset/dataset.hpp>
-#include <lb/core/progress.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sim/ray_scene.hpp>
 #include <lb/sim/vehicle_mesh.hpp>

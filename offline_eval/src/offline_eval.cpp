@@ -8,8 +8,8 @@
 #include <fstream>
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
-#include <lb/offline_eval/offline_eval.hpp>
 #include <lb/formats/cloud_io.hpp>
+#include <lb/offline_eval/offline_eval.hpp>
 #include <lb/report/report.hpp>
 #include <lb/scenarios/track_yaml.hpp>
 #include <lb/sim/track_roi.hpp>

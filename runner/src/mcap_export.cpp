@@ -6,8 +6,8 @@
 #include <lb/core/atomic_file.hpp>
 #include <lb/core/error.hpp>
 #include <lb/core/progress.hpp>
-#include <lb/runner/mcap_export.hpp>
 #include <lb/formats/cloud_io.hpp>
+#include <lb/runner/mcap_export.hpp>
 
 #include "mcap_export_inputs.hpp"
 

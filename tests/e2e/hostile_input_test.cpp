@@ -21,8 +21,6 @@
 #include <lb/formats/pcap.hpp>
 #include <lb/replay/replay.hpp>
 #include <lb/runner/run_folder.hpp>
-#include <lb/formats/cloud_io.hpp>
-#include <lb/formats/pcap.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
